@@ -1,0 +1,1 @@
+# Benchmarks: run on demand (bench/run), never as timed unit tests.

@@ -1,0 +1,81 @@
+#include "idl/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include <cstdlib>
+
+namespace swarm::wire {
+
+int default_domain() {
+  if (const char* env = std::getenv("SWARM_DOMAIN")) return std::atoi(env);
+  return 42;
+}
+
+Participant::Participant(const ParticipantOptions& options) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  factory->get_default_participant_qos(qos);  // honours an XML profile given by FASTRTPS_DEFAULT_PROFILES_FILE
+  qos.name(options.name);
+  // Past ~100 participants on one host the default 100 port tries run out and a participant silently gets no
+  // unicast port (docs/wire.md, pitfall 1).
+  qos.wire_protocol().builtin.mutation_tries = 1000;
+  // A starved 2-core host may not serve a participant's announcements within the default 20 s lease; robot
+  // death is detected per writer through the 1 s command liveliness lease, not through this one.
+  qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(60, 0);
+  qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(5, 0);
+  participant_ = factory->create_participant(options.domain, qos);
+  if (participant_ == nullptr) {
+    throw WireError("cannot create DDS participant '" + options.name + "' on domain " +
+                    std::to_string(options.domain));
+  }
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw WireError("cannot create DDS publisher/subscriber for '" + options.name + "'");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+dds::Topic* Participant::find_or_create_topic(const std::string& name, dds::TypeSupport& type) {
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  if (participant_->find_type(type.get_type_name()).empty()) {
+    if (type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      throw WireError("cannot register type " + type.get_type_name());
+    }
+  }
+  dds::Topic* topic = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw WireError("cannot create topic " + name);
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+dds::DataWriter* Participant::create_writer(dds::Topic* topic, const dds::DataWriterQos& qos,
+                                            dds::DataWriterListener* listener) {
+  dds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener);
+  if (writer == nullptr) throw WireError("cannot create writer on " + topic->get_name());
+  return writer;
+}
+
+dds::DataReader* Participant::create_reader(dds::Topic* topic, const dds::DataReaderQos& qos,
+                                            dds::DataReaderListener* listener) {
+  dds::DataReader* reader = subscriber_->create_datareader(topic, qos, listener);
+  if (reader == nullptr) throw WireError("cannot create reader on " + topic->get_name());
+  return reader;
+}
+
+void Participant::delete_writer(dds::DataWriter* writer) {
+  if (writer != nullptr && participant_ != nullptr) publisher_->delete_datawriter(writer);
+}
+
+void Participant::delete_reader(dds::DataReader* reader) {
+  if (reader != nullptr && participant_ != nullptr) subscriber_->delete_datareader(reader);
+}
+
+}  // namespace swarm::wire

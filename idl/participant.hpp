@@ -1,0 +1,140 @@
+#pragma once
+// The one way every process of the swarm (world, agents, orchestrator, bridges) joins DDS: a participant
+// configured for many processes on one host (see docs/wire.md), and typed writers and readers whose QoS
+// comes from idl/qos.hpp. RAII throughout: destroying a Participant deletes everything it created, which
+// also releases its shared-memory segments.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace swarm::wire {
+
+namespace dds = eprosima::fastdds::dds;
+
+struct WireError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ParticipantOptions {
+  int domain = 0;
+  std::string name = "swarm";
+};
+
+// Domain id used when neither a command-line flag nor SWARM_DOMAIN says otherwise.
+int default_domain();
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // The topic `name` of type PubSubType, created on first use.
+  template <class PubSubType>
+  dds::Topic* topic(const std::string& name) {
+    dds::TypeSupport type(new PubSubType());
+    return find_or_create_topic(name, type);
+  }
+
+  dds::DataWriter* create_writer(dds::Topic* topic, const dds::DataWriterQos& qos,
+                                 dds::DataWriterListener* listener = nullptr);
+  dds::DataReader* create_reader(dds::Topic* topic, const dds::DataReaderQos& qos,
+                                 dds::DataReaderListener* listener);
+  void delete_writer(dds::DataWriter* writer);
+  void delete_reader(dds::DataReader* reader);
+
+  dds::DomainParticipant* raw() const { return participant_; }
+
+ private:
+  dds::Topic* find_or_create_topic(const std::string& name, dds::TypeSupport& type);
+
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::Topic*> topics_;
+};
+
+// A writer that counts its matched readers.
+template <class Msg, class PubSubType>
+class Writer : private dds::DataWriterListener {
+ public:
+  Writer(Participant& participant, const std::string& topic_name, const dds::DataWriterQos& qos)
+      : participant_(participant) {
+    writer_ = participant.create_writer(participant.topic<PubSubType>(topic_name), qos, this);
+  }
+  ~Writer() override { participant_.delete_writer(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  bool write(const Msg& msg) { return writer_->write(const_cast<Msg*>(&msg)); }
+  int matched() const { return matched_.load(); }
+
+ private:
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
+    matched_ = status.current_count;
+  }
+
+  Participant& participant_;
+  dds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_{0};
+};
+
+// A reader that hands every valid sample to a callback (called on a Fast DDS thread) and reports matches
+// and the liveliness of its writers.
+template <class Msg, class PubSubType>
+class Reader : private dds::DataReaderListener {
+ public:
+  using OnSample = std::function<void(const Msg&)>;
+  using OnLiveliness = std::function<void(int alive_writers)>;
+
+  Reader(Participant& participant, const std::string& topic_name, const dds::DataReaderQos& qos,
+         OnSample on_sample, OnLiveliness on_liveliness = {})
+      : participant_(participant),
+        on_sample_(std::move(on_sample)),
+        on_liveliness_(std::move(on_liveliness)) {
+    reader_ = participant.create_reader(participant.topic<PubSubType>(topic_name), qos, this);
+  }
+  ~Reader() override { participant_.delete_reader(reader_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched() const { return matched_.load(); }
+
+ private:
+  void on_data_available(dds::DataReader* reader) override {
+    Msg msg;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) on_sample_(msg);
+    }
+  }
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
+    matched_ = status.current_count;
+  }
+  void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& status) override {
+    if (on_liveliness_) on_liveliness_(status.alive_count);
+  }
+
+  Participant& participant_;
+  OnSample on_sample_;
+  OnLiveliness on_liveliness_;
+  dds::DataReader* reader_ = nullptr;
+  std::atomic<int> matched_{0};
+};
+
+}  // namespace swarm::wire

@@ -1,0 +1,117 @@
+#pragma once
+// A scenario as described by an `experiments/*.argos` file: the immutable model of an experiment, loaded and
+// validated once (MuJoCo's mjModel, not its mjData). Every process that needs it loads the same file with the
+// same seed and gets the same robots in the same places: `distribute` is resolved here, from the seed.
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace swarm::scenario {
+
+enum class RobotKind { FootBot, EyeBot };
+enum class TimeMode { Lockstep, Realtime };
+
+// "foot-bot" / "eye-bot", the names used in the XML and in poses.csv.
+const char* to_string(RobotKind kind);
+const char* to_string(TimeMode mode);
+std::optional<RobotKind> robot_kind_from_string(const std::string& name);
+std::optional<TimeMode> time_mode_from_string(const std::string& name);
+
+// A load or validation failure. what() is one line: "<file>: <element path>: <problem> (<allowed>)".
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// <framework><experiment length=".." ticks_per_second=".." random_seed=".."/>
+struct ExperimentDef {
+  double length = 0.0;          // s, 0 = unbounded (the run ends on --duration or Ctrl-C)
+  int ticks_per_second = 10;    // (0, 1000]
+  std::uint64_t random_seed = 0;
+};
+
+// <controllers><NAME id=".."><params a="1" b="2"/></NAME></controllers>
+// NAME is the controller's registered name (swarm_agent --list); params are passed to it verbatim as strings
+// and validated by the controller registry.
+struct ControllerDef {
+  std::string id;
+  std::string name;
+  std::map<std::string, std::string> params;
+};
+
+// One robot entity, after `distribute` has been resolved.
+struct RobotDef {
+  std::string id;                 // unique, [A-Za-z0-9_]{1,15} (it is a DDS topic segment and a CSV field)
+  RobotKind kind = RobotKind::FootBot;
+  Eigen::Vector3d position{0, 0, 0};  // m; z = 0 for foot-bots, z >= 0 for eye-bots (0 = landed)
+  double yaw = 0.0;               // rad (the file gives degrees, ARGoS's "yaw,pitch,roll" orientation)
+  std::string controller;         // a ControllerDef id
+  double rab_range = 3.0;         // m, range of this robot's range-and-bearing emitter, (0, 100]
+};
+
+// A static box (walls are boxes, as in ARGoS). Footprint centred on `position`, `size` = (x, y, z) extents.
+struct BoxDef {
+  std::string id;
+  Eigen::Vector3d position{0, 0, 0};  // centre of the bottom face
+  Eigen::Vector3d size{1, 1, 1};
+  double yaw = 0.0;
+};
+
+struct ArenaDef {
+  Eigen::Vector3d size{10, 10, 3};    // m
+  Eigen::Vector3d center{0, 0, 0};
+  std::vector<BoxDef> boxes;
+};
+
+// <media><range_and_bearing id=".." check_occlusions="true" noise_std_dev="0" packet_drop_prob="0"/></media>
+struct RabMediumDef {
+  bool present = false;
+  std::string id = "rab";
+  bool check_occlusions = true;
+  double noise_std_dev = 0.0;     // m of range noise; bearings get noise_std_dev / range rad. [0, 1]
+  double packet_drop_prob = 0.0;  // [0, 1]
+};
+
+// <physics_engines><dynamics2d id=".." iterations="10"/><pointmass3d id=".."/></physics_engines>
+struct PhysicsDef {
+  int iterations = 10;            // physics sub-steps per tick, [1, 100]
+};
+
+// The co-simulation section, an extension of ARGoS's format:
+// <cosimulation><time mode="lockstep" tick_deadline="1.0" liveliness_timeout="1.0"/><output log_every="1"/>
+// </cosimulation>
+struct CosimDef {
+  TimeMode mode = TimeMode::Lockstep;
+  double tick_deadline = 1.0;        // s, (0, 60]: how long a lockstep tick waits for a command
+  double liveliness_timeout = 1.0;   // s, (0, 60]: silence after which an agent is marked dead
+  int log_every = 1;                 // ticks between rows of poses.csv, [1, 100000]
+};
+
+struct Scenario {
+  std::string file;               // path as given
+  ExperimentDef experiment;
+  std::vector<ControllerDef> controllers;
+  ArenaDef arena;
+  std::vector<RobotDef> robots;   // in file order; `distribute` entities in the order they were generated
+  RabMediumDef rab;
+  PhysicsDef physics;
+  CosimDef cosim;
+
+  const ControllerDef* find_controller(const std::string& id) const;
+  const RobotDef* find_robot(const std::string& id) const;
+};
+
+struct LoadOptions {
+  std::optional<std::uint64_t> seed;  // overrides framework/experiment/@random_seed
+};
+
+// Loads, resolves `distribute`, and validates. Throws ScenarioError.
+Scenario load_scenario(const std::string& path, const LoadOptions& options = {});
+// Same, from XML text; `name` stands for the file in error messages.
+Scenario parse_scenario(const std::string& xml_text, const std::string& name, const LoadOptions& options = {});
+
+}  // namespace swarm::scenario

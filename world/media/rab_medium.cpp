@@ -1,0 +1,1 @@
+#include "world/media/rab_medium.hpp"

@@ -1,0 +1,68 @@
+#pragma once
+// Range-and-bearing medium as ARGoS models it: every robot emits its payload each tick to every receiver
+// within the emitter's range, unless the line of sight is occluded (robot bodies and boxes; switchable),
+// with Gaussian noise on the range and a packet-drop probability. A uniform grid keyed by range keeps a tick
+// O(N k) rather than O(N^2). Deterministic for a given seed and input order.
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "world/sensors/obstacles.hpp"
+
+namespace swarm::world {
+
+constexpr std::size_t kRabPayloadBytes = 10;
+using RabBytes = std::array<std::uint8_t, kRabPayloadBytes>;
+
+struct RabMediumParams {
+  bool check_occlusions = true;
+  double noise_std_dev = 0.0;     // m, range noise; bearings get noise_std_dev / range rad
+  double packet_drop_prob = 0.0;  // [0, 1]
+  std::size_t max_packets_per_receiver = 64;  // the wire bound; the nearest ones are kept
+};
+
+struct RabDevice {
+  Eigen::Vector3d position{0, 0, 0};  // the emitter/receiver, world frame
+  double yaw = 0;                     // receiver heading, for bearings in its frame
+  double range = 3.0;                 // emitter range, m
+  std::int32_t owner = -1;            // the robot's index in the ObstacleSet (its own body never occludes)
+  bool emitting = true;
+  RabBytes payload{};
+};
+
+struct RabPacketOut {
+  std::int32_t sender = -1;           // device index (for tests and logs; receivers on the wire get no id)
+  double range = 0;
+  double horizontal_bearing = 0;      // rad, receiver frame, counter-clockwise from its heading
+  double vertical_bearing = 0;        // rad, elevation
+  RabBytes payload{};
+};
+
+struct RabStats {
+  std::uint64_t in_range = 0;
+  std::uint64_t occluded = 0;
+  std::uint64_t dropped = 0;
+  std::uint64_t delivered = 0;
+};
+
+class RabMedium {
+ public:
+  RabMedium(const RabMediumParams& params, std::uint64_t seed);
+
+  // inbox[i] receives the packets for device i, ordered by sender index. inbox is resized to devices.size().
+  void deliver(const std::vector<RabDevice>& devices, const ObstacleSet& obstacles,
+               std::vector<std::vector<RabPacketOut>>& inbox);
+
+  const RabStats& stats() const { return stats_; }
+
+ private:
+  RabMediumParams params_;
+  std::mt19937_64 rng_;
+  RabStats stats_;
+  std::vector<std::int32_t> cell_start_, cell_items_;  // reused grid storage
+};
+
+}  // namespace swarm::world

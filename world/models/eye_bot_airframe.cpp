@@ -1,0 +1,1 @@
+#include "world/models/eye_bot_airframe.hpp"

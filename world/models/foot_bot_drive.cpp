@@ -1,0 +1,1 @@
+#include "world/models/foot_bot_drive.hpp"

@@ -1,0 +1,1 @@
+#include "world/sensors/obstacles.hpp"
