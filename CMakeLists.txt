@@ -20,7 +20,7 @@ find_package(box2d REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(tinyxml2 REQUIRED)
-find_package(CLI11 QUIET)
+find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 # Project-wide warnings for our own code (generated IDL code is compiled without them).

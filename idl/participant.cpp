@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include <cstdlib>
 
@@ -25,6 +26,10 @@ Participant::Participant(const ParticipantOptions& options) {
   qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(60, 0);
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(5, 0);
+  if (options.udp_only) {
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
   participant_ = factory->create_participant(options.domain, qos);
   if (participant_ == nullptr) {
     throw WireError("cannot create DDS participant '" + options.name + "' on domain " +

@@ -32,6 +32,9 @@ struct WireError : std::runtime_error {
 struct ParticipantOptions {
   int domain = 0;
   std::string name = "swarm";
+  // UDP only, no shared memory: for observers (the orchestrator, test probes) that may be killed without a
+  // chance to clean up, so they never own a /dev/shm segment.
+  bool udp_only = false;
 };
 
 // Domain id used when neither a command-line flag nor SWARM_DOMAIN says otherwise.

@@ -64,6 +64,7 @@ dds::DataWriterQos status_writer_qos() {
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
   qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  qos.data_sharing().off();  // observers read it over UDP (ParticipantOptions::udp_only)
   return qos;
 }
 
@@ -73,6 +74,7 @@ dds::DataReaderQos status_reader_qos() {
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
   qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  qos.data_sharing().off();
   return qos;
 }
 

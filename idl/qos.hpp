@@ -21,7 +21,8 @@ eprosima::fastdds::dds::DataReaderQos sensors_reader_qos();
 eprosima::fastdds::dds::DataWriterQos command_writer_qos();
 eprosima::fastdds::dds::DataReaderQos command_reader_qos();
 
-// World status, world -> observers: best effort, keep-last 1. A lost status is replaced by the next one.
+// World status, world -> observers: best effort, keep-last 1, no data-sharing. A lost status is replaced by
+// the next one; observers join over UDP only so that killing one never leaves shared memory behind.
 eprosima::fastdds::dds::DataWriterQos status_writer_qos();
 eprosima::fastdds::dds::DataReaderQos status_reader_qos();
 

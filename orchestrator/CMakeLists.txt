@@ -2,6 +2,8 @@
 add_library(swarm_orchestration STATIC
   process.cpp
   metrics.cpp
+  trajectory.cpp
+  summary.cpp
   run.cpp)
 target_include_directories(swarm_orchestration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_orchestration PUBLIC swarm_scenario swarm_controllers swarm_wire
@@ -9,6 +11,4 @@ target_link_libraries(swarm_orchestration PUBLIC swarm_scenario swarm_controller
 
 add_executable(swarm main.cpp)
 target_link_libraries(swarm PRIVATE swarm_orchestration swarm_warnings)
-if(CLI11_FOUND)
-  target_link_libraries(swarm PRIVATE CLI11::CLI11)
-endif()
+target_link_libraries(swarm PRIVATE CLI11::CLI11)

@@ -1,1 +1,278 @@
-// placeholder
+#include "orchestrator/run.hpp"
+
+#include <spdlog/spdlog.h>
+#include <swarm_msgs/swarm_msgsPubSubTypes.h>
+#include <unistd.h>
+
+#include <csignal>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "idl/participant.hpp"
+#include "idl/qos.hpp"
+#include "idl/shm_cleanup.hpp"
+#include "idl/topics.hpp"
+#include "orchestrator/process.hpp"
+#include "orchestrator/summary.hpp"
+#include "orchestrator/trajectory.hpp"
+#include "robot_agent/control_interface/controller.hpp"
+#include "scenario/scenario.hpp"
+
+namespace swarm::orchestrator {
+namespace {
+
+namespace fs = std::filesystem;
+namespace msg = swarm_msgs::msg;
+using Clock = std::chrono::steady_clock;
+
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Every robot's controller exists, drives the robot's kind, and accepts its parameters.
+void validate_controllers(const scenario::Scenario& s) {
+  for (const auto& robot : s.robots) {
+    const scenario::ControllerDef* def = s.find_controller(robot.controller);
+    if (def == nullptr) throw BadInput(s.file + ": robot '" + robot.id + "': no controller '" + robot.controller + "'");
+    const agent::ControllerInfo* info = agent::find_controller(def->name);
+    if (info == nullptr) {
+      std::string known;
+      for (const auto& c : agent::controller_registry()) known += (known.empty() ? "" : ", ") + c.name;
+      throw BadInput(s.file + ": controller '" + def->id + "': unknown controller '" + def->name +
+                     "' (known: " + known + ")");
+    }
+    const bool foot_bot = robot.kind == scenario::RobotKind::FootBot;
+    if (foot_bot != (info->kind == agent::Kind::FootBot)) {
+      throw BadInput(s.file + ": robot '" + robot.id + "' is a " + scenario::to_string(robot.kind) +
+                     " but controller '" + def->name + "' drives " + (foot_bot ? "eye-bots" : "foot-bots"));
+    }
+    try {
+      agent::resolve_params(*info, def->params);
+    } catch (const agent::ParameterError& e) {
+      throw BadInput(s.file + ": controller '" + def->id + "': " + e.what());
+    }
+  }
+}
+
+int pick_domain(const RunOptions& options) {
+  if (options.domain) return *options.domain;
+  if (std::getenv("SWARM_DOMAIN") != nullptr) return wire::default_domain();
+  // Concurrent runs on one host must not hear each other: spread them over domains 10..209 by pid.
+  return 10 + static_cast<int>(::getpid() % 200);
+}
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+// The latest WorldStatus, for the progress line.
+class StatusWatcher {
+ public:
+  explicit StatusWatcher(int domain)
+      : participant_(wire::ParticipantOptions{domain, "swarm_orchestrator", true}),
+        reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
+                [this](const msg::WorldStatus& status) {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  latest_ = status;
+                  has_ = true;
+                }) {}
+
+  bool latest(msg::WorldStatus& out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!has_) return false;
+    out = latest_;
+    return true;
+  }
+
+ private:
+  wire::Participant participant_;
+  std::mutex mutex_;
+  msg::WorldStatus latest_;
+  bool has_ = false;
+  wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
+};
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nlohmann::json::object();
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nlohmann::json::object();
+  }
+}
+
+}  // namespace
+
+int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
+  // ---- everything is checked before any process starts ----------------------------------------------------
+  scenario::Scenario scenario;
+  double duration = 0;
+  try {
+    if (options.mode && !scenario::time_mode_from_string(*options.mode)) {
+      throw BadInput("--mode '" + *options.mode + "' (allowed: lockstep, realtime)");
+    }
+    if (options.duration && !(std::isfinite(*options.duration) && *options.duration > 0)) {
+      throw BadInput("--duration must be a positive number of seconds");
+    }
+    scenario::LoadOptions load;
+    load.seed = options.seed;
+    scenario = scenario::load_scenario(options.scenario_path, load);
+    validate_controllers(scenario);
+    duration = options.duration ? *options.duration : scenario.experiment.length;
+  } catch (const std::exception& e) {
+    std::cerr << "swarm: error: " << e.what() << "\n";
+    return 2;
+  }
+  const std::string bin_dir = options.bin_dir.empty() ? executable_dir() : options.bin_dir;
+  for (const char* exe : {"swarm_world", "swarm_agent"}) {
+    if (::access((bin_dir + "/" + exe).c_str(), X_OK) != 0) {
+      std::cerr << "swarm: error: " << bin_dir << "/" << exe << " not found or not executable\n";
+      return 2;
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(options.out_dir + "/logs", ec);
+  if (ec) {
+    std::cerr << "swarm: error: cannot create " << options.out_dir << ": " << ec.message() << "\n";
+    return 2;
+  }
+  fs::remove(options.out_dir + "/poses.csv", ec);
+  fs::remove(options.out_dir + "/world_result.json", ec);
+  fs::remove(options.out_dir + "/summary.json", ec);
+
+  const int domain = pick_domain(options);
+  const std::string mode = options.mode ? *options.mode : scenario::to_string(scenario.cosim.mode);
+  const std::uint64_t seed = scenario.experiment.random_seed;
+  const std::string scenario_path = fs::absolute(options.scenario_path).string();
+  spdlog::info("{}: {} robots, {} mode, {} s, seed {}, DDS domain {}", options.scenario_path,
+               scenario.robots.size(), mode, duration, seed, domain);
+
+  ProcessGroup processes;
+  StatusWatcher status(domain);
+  const auto started = Clock::now();
+  std::size_t world_index = 0;
+  try {
+    world_index = processes.start(
+        "world",
+        {bin_dir + "/swarm_world", "--scenario", scenario_path, "--out", options.out_dir, "--mode", mode,
+         "--duration", format_number(duration), "--seed", std::to_string(seed), "--domain", std::to_string(domain),
+         "--startup-timeout", format_number(options.startup_timeout)},
+        options.out_dir + "/logs/world.log");
+    for (const auto& robot : scenario.robots) {
+      const scenario::ControllerDef* def = scenario.find_controller(robot.controller);
+      std::vector<std::string> argv = {bin_dir + "/swarm_agent", "--id", robot.id, "--controller", def->name,
+                                       "--seed", std::to_string(seed), "--domain", std::to_string(domain),
+                                       "--tick-period",
+                                       format_number(1.0 / scenario.experiment.ticks_per_second)};
+      for (const auto& [name, value] : def->params) {
+        argv.push_back("--param");
+        argv.push_back(name + "=" + value);
+      }
+      processes.start(robot.id, argv, options.out_dir + "/logs/" + robot.id + ".log");
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "swarm: error: " << e.what() << "\n";
+    processes.stop_all(std::chrono::milliseconds(2000));
+    return 1;
+  }
+
+  // ---- watch ---------------------------------------------------------------------------------------------
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const std::uint64_t total_ticks =
+      static_cast<std::uint64_t>(std::llround(duration * scenario.experiment.ticks_per_second));
+  auto next_progress = Clock::now();
+  bool interrupted = false;
+  std::vector<std::string> unexpected_exits;
+  while (processes.child(world_index).running()) {
+    if (stop && !interrupted) {
+      interrupted = true;
+      if (options.progress) std::cerr << (tty ? "\n" : "") << "swarm: stopping\n";
+      processes.signal(world_index, SIGTERM);  // the world writes what it has, then exits
+    }
+    for (std::size_t i : processes.poll()) {
+      if (i == world_index) continue;
+      const Child& c = processes.child(i);
+      unexpected_exits.push_back(c.name);
+      spdlog::warn("agent {} exited ({} {}); see {}", c.name, c.exit->signaled ? "signal" : "code", c.exit->code,
+                   c.log_path);
+    }
+    if (options.progress && Clock::now() >= next_progress) {
+      msg::WorldStatus s;
+      std::ostringstream line;
+      if (status.latest(s)) {
+        line << "tick " << s.tick();
+        if (total_ticks) line << "/" << total_ticks;
+        line << "  t=" << std::fixed;
+        line.precision(1);
+        line << s.time() << " s  x" << s.real_time_factor() << " real time  alive " << s.alive() << "/"
+             << s.robots() << "  missed " << s.missed_commands();
+      } else {
+        line << "starting " << scenario.robots.size() << " agents + world ("
+             << std::chrono::duration_cast<std::chrono::seconds>(Clock::now() - started).count() << " s)";
+      }
+      if (tty) {
+        std::cerr << "\r\033[K" << line.str() << std::flush;
+      } else {
+        std::cerr << line.str() << "\n";
+      }
+      next_progress = Clock::now() + (tty ? std::chrono::milliseconds(250) : std::chrono::seconds(2));
+    }
+    processes.wait(world_index, std::chrono::milliseconds(50));
+  }
+  if (options.progress && tty) std::cerr << "\n";
+
+  // ---- stop everything, leave nothing behind --------------------------------------------------------------
+  processes.stop_all(std::chrono::milliseconds(3000));
+  const wire::ShmCleanupReport cleanup = wire::clean_stale_shm(processes.killed_pids());
+  if (!cleanup.removed.empty()) {
+    spdlog::info("removed {} stale shared-memory files of killed processes", cleanup.removed.size());
+  }
+
+  const ChildExit world_exit = *processes.child(world_index).exit;
+  nlohmann::json process_list = nlohmann::json::array();
+  for (std::size_t i = 0; i < processes.size(); ++i) {
+    const Child& c = processes.child(i);
+    process_list.push_back({{"name", c.name},
+                            {"pid", c.pid},
+                            {"exit", c.exit ? (c.exit->signaled ? "signal " : "code ") + std::to_string(c.exit->code)
+                                            : std::string("unknown")}});
+  }
+  const nlohmann::json world_result = read_json(options.out_dir + "/world_result.json");
+  if (world_result.empty()) {
+    std::cerr << "swarm: error: the world exited (" << (world_exit.signaled ? "signal " : "code ")
+              << world_exit.code << ") without results; see " << options.out_dir << "/logs/world.log\n";
+    return interrupted ? 130 : 1;
+  }
+  Trajectories trajectories;
+  try {
+    trajectories = read_poses_csv(options.out_dir + "/poses.csv");
+  } catch (const std::exception& e) {
+    std::cerr << "swarm: error: " << e.what() << "\n";
+    return 1;
+  }
+  nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list);
+  summary["domain"] = domain;
+  summary["agents_exited_early"] = unexpected_exits;
+  std::ofstream(options.out_dir + "/summary.json") << summary.dump(2) << "\n";
+
+  const bool completed = summary.value("completed", false);
+  if (options.progress) {
+    std::cerr << "swarm: " << (completed ? "completed" : "stopped") << " " << summary["ticks"] << " ticks in "
+              << summary["wall_time"].get<double>() << " s wall; results in " << options.out_dir << "\n";
+  }
+  if (interrupted) return 130;
+  return completed ? 0 : 1;
+}
+
+}  // namespace swarm::orchestrator

@@ -14,6 +14,4 @@ add_executable(swarm_agent
   node/main.cpp
   node/agent_node.cpp)
 target_link_libraries(swarm_agent PRIVATE swarm_controllers swarm_wire spdlog::spdlog swarm_warnings)
-if(CLI11_FOUND)
-  target_link_libraries(swarm_agent PRIVATE CLI11::CLI11)
-endif()
+target_link_libraries(swarm_agent PRIVATE CLI11::CLI11)

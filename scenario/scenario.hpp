@@ -41,6 +41,9 @@ struct ControllerDef {
   std::string id;
   std::string name;
   std::map<std::string, std::string> params;
+  // ARGoS device names from <sensors>/<actuators>, in file order (e.g. "positioning", "range_and_bearing").
+  std::vector<std::string> sensors;
+  std::vector<std::string> actuators;
 };
 
 // One robot entity, after `distribute` has been resolved.

@@ -25,6 +25,4 @@ add_executable(swarm_world
   server/pose_log.cpp)
 target_link_libraries(swarm_world PRIVATE swarm_world_sim swarm_wire nlohmann_json::nlohmann_json
   swarm_warnings)
-if(CLI11_FOUND)
-  target_link_libraries(swarm_world PRIVATE CLI11::CLI11)
-endif()
+target_link_libraries(swarm_world PRIVATE CLI11::CLI11)

@@ -1,1 +1,239 @@
-// placeholder
+#include "world/world.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace swarm::world {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// splitmix64: derives independent, reproducible seeds for each random stream from the scenario seed.
+std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+RabMediumParams rab_params(const scenario::RabMediumDef& def) {
+  RabMediumParams params;
+  params.check_occlusions = def.check_occlusions;
+  params.noise_std_dev = def.noise_std_dev;
+  params.packet_drop_prob = def.packet_drop_prob;
+  return params;
+}
+
+
+}  // namespace
+
+WorldParams default_world_params() { return WorldParams{}; }
+
+World::World(const scenario::Scenario& scenario, const WorldParams& params)
+    : scenario_(scenario),
+      params_(params),
+      tick_period_(1.0 / scenario.experiment.ticks_per_second),
+      ground_(params.ground, params.drive, scenario.arena.boxes),
+      obstacles_(std::max(0.5, params.proximity.range + params.proximity.body_radius)),
+      rab_(rab_params(scenario.rab), mix_seed(scenario.experiment.random_seed, 1)) {
+  robots_.reserve(scenario_.robots.size());
+  for (const auto& def : scenario_.robots) {
+    RobotSlot slot;
+    slot.kind = def.kind;
+    if (def.kind == scenario::RobotKind::FootBot) {
+      slot.engine_index = ground_.add_foot_bot(def.position.x(), def.position.y(), def.yaw);
+    } else {
+      AirframeState air;
+      air.position = def.position;
+      air.yaw = def.yaw;
+      air.flight_state = def.position.z() > params_.airframe.takeoff_altitude ? AirframeFlightState::Flying
+                                                                               : AirframeFlightState::Landed;
+      slot.setpoint.mode = AirframeMode::Hold;
+      slot.setpoint.position = def.position;
+      slot.setpoint.yaw = def.yaw;
+      slot.engine_index = static_cast<int>(airframes_.size());
+      airframes_.push_back(air);
+    }
+    robots_.push_back(slot);
+  }
+  foot_bot_senses_.resize(robots_.size());
+  eye_bot_senses_.resize(robots_.size());
+  rab_devices_.resize(robots_.size());
+  rab_inbox_.resize(robots_.size());
+  // Tick 0's readings: the world as the scenario placed it, with nothing emitted yet.
+  sense();
+  deliver_media();
+}
+
+World::~World() = default;
+
+void World::set_command(std::size_t robot, const FootBotCommandIn& command) {
+  RobotSlot& slot = robots_.at(robot);
+  if (slot.kind != scenario::RobotKind::FootBot) throw std::logic_error("foot-bot command for an eye-bot");
+  if (!slot.alive) return;
+  slot.wheels = command.wheels;
+  slot.rab_data = command.rab_data;
+  slot.leds = command.leds;
+}
+
+void World::set_command(std::size_t robot, const EyeBotCommandIn& command) {
+  RobotSlot& slot = robots_.at(robot);
+  if (slot.kind != scenario::RobotKind::EyeBot) throw std::logic_error("eye-bot command for a foot-bot");
+  if (!slot.alive) return;
+  slot.setpoint = command.setpoint;
+  slot.rab_data = command.rab_data;
+  slot.leds = command.leds;
+}
+
+void World::set_alive(std::size_t robot, bool alive) {
+  RobotSlot& slot = robots_.at(robot);
+  if (slot.alive == alive) return;
+  slot.alive = alive;
+  if (!alive) {
+    // Safe stop: a foot-bot's motors stop; an eye-bot lands where it is.
+    slot.wheels = WheelSpeeds{};
+    slot.setpoint.mode = AirframeMode::Land;
+  }
+}
+
+void World::step() {
+  auto start = Clock::now();
+  apply_commands();
+  profile_.commands = ms_since(start);
+
+  auto stage = Clock::now();
+  step_physics();
+  profile_.physics = ms_since(stage);
+  ++tick_;
+
+  stage = Clock::now();
+  sense();
+  profile_.sensing = ms_since(stage);
+
+  stage = Clock::now();
+  deliver_media();
+  profile_.media = ms_since(stage);
+  profile_.step = ms_since(start);
+}
+
+void World::apply_commands() {
+  for (const RobotSlot& slot : robots_) {
+    if (slot.kind == scenario::RobotKind::FootBot) ground_.set_wheel_command(slot.engine_index, slot.wheels);
+  }
+}
+
+void World::step_physics() {
+  const int substeps = scenario_.physics.iterations;
+  ground_.step(tick_period_, substeps);
+  robot_collisions_ += static_cast<std::uint64_t>(ground_.new_robot_contacts());
+  const double h = tick_period_ / substeps;
+  for (const RobotSlot& slot : robots_) {
+    if (slot.kind != scenario::RobotKind::EyeBot) continue;
+    AirframeState& air = airframes_[slot.engine_index];
+    for (int s = 0; s < substeps; ++s) step_airframe(params_.airframe, slot.setpoint, h, air);
+  }
+  if (!airframes_.empty()) separate_airframes(params_.airframe, airframes_.data(), airframes_.size());
+}
+
+RobotPose World::pose(std::size_t robot) const {
+  const RobotSlot& slot = robots_.at(robot);
+  RobotPose pose;
+  if (slot.kind == scenario::RobotKind::FootBot) {
+    const FootBotBodyState& body = ground_.foot_bot(slot.engine_index);
+    pose.x = body.x;
+    pose.y = body.y;
+    pose.yaw = body.yaw;
+  } else {
+    const AirframeState& air = airframes_[slot.engine_index];
+    pose.x = air.position.x();
+    pose.y = air.position.y();
+    pose.z = air.position.z();
+    pose.yaw = air.yaw;
+  }
+  return pose;
+}
+
+const FootBotSenses& World::foot_bot_senses(std::size_t robot) const {
+  if (robots_.at(robot).kind != scenario::RobotKind::FootBot) throw std::logic_error("not a foot-bot");
+  return foot_bot_senses_[robot];
+}
+
+const EyeBotSenses& World::eye_bot_senses(std::size_t robot) const {
+  if (robots_.at(robot).kind != scenario::RobotKind::EyeBot) throw std::logic_error("not an eye-bot");
+  return eye_bot_senses_[robot];
+}
+
+void World::sense() {
+  // What the sensors see this tick: every robot body and box as a vertical prism.
+  obstacles_.clear();
+  for (const auto& box : scenario_.arena.boxes) {
+    BoxShape shape;
+    shape.center = box.position.head<2>();
+    shape.half_extents = box.size.head<2>() / 2.0;
+    shape.yaw = box.yaw;
+    shape.z_min = box.position.z();
+    shape.z_max = box.position.z() + box.size.z();
+    obstacles_.add_box(shape);
+  }
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const RobotPose p = pose(i);
+    CircleShape circle;
+    circle.center = Eigen::Vector2d(p.x, p.y);
+    circle.owner = static_cast<std::int32_t>(i);
+    if (robots_[i].kind == scenario::RobotKind::FootBot) {
+      circle.radius = params_.ground.foot_bot_radius;
+      circle.z_min = 0;
+      circle.z_max = params_.foot_bot_height;
+    } else {
+      circle.radius = params_.airframe.radius;
+      circle.z_min = p.z - params_.eye_bot_height / 2;
+      circle.z_max = p.z + params_.eye_bot_height / 2;
+    }
+    obstacles_.add_circle(circle);
+  }
+  obstacles_.build_index();
+
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const RobotPose p = pose(i);
+    if (robots_[i].kind == scenario::RobotKind::FootBot) {
+      FootBotSenses& senses = foot_bot_senses_[i];
+      senses.pose = p;
+      senses.proximity = sense_proximity(params_.proximity, obstacles_, Eigen::Vector2d(p.x, p.y), p.yaw,
+                                         static_cast<std::int32_t>(i));
+      senses.ground.fill(1.0);  // uniform white floor: floor colours and markers are not modelled yet
+    } else {
+      EyeBotSenses& senses = eye_bot_senses_[i];
+      const AirframeState& air = airframes_[robots_[i].engine_index];
+      senses.pose = p;
+      senses.altitude = air.position.z();
+      senses.flight_state = air.flight_state;
+    }
+  }
+}
+
+void World::deliver_media() {
+  if (!scenario_.rab.present) {
+    for (auto& inbox : rab_inbox_) inbox.clear();
+    return;
+  }
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const RobotPose p = pose(i);
+    RabDevice& device = rab_devices_[i];
+    const bool foot_bot = robots_[i].kind == scenario::RobotKind::FootBot;
+    device.position = Eigen::Vector3d(p.x, p.y, foot_bot ? params_.foot_bot_rab_height : p.z);
+    device.yaw = p.yaw;
+    device.range = scenario_.robots[i].rab_range;
+    device.owner = static_cast<std::int32_t>(i);
+    // A robot emits from the tick after its agent first answered; a dead robot's board is off.
+    device.emitting = robots_[i].alive && tick_ > 0;
+    device.payload = robots_[i].rab_data;
+  }
+  rab_.deliver(rab_devices_, obstacles_, rab_inbox_);
+}
+
+}  // namespace swarm::world

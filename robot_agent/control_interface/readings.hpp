@@ -46,8 +46,8 @@ struct FootBotReadings {
 };
 
 struct FootBotActions {
-  double left_wheel_speed = 0;   // rad/s, alpha_1' (eq. 13)
-  double right_wheel_speed = 0;  // rad/s, alpha_2'
+  double left_wheel_speed = 0;   // rad/s, alpha_2' (eq. 13)
+  double right_wheel_speed = 0;  // rad/s, alpha_1': wheel 1 is the right wheel (eq. 5 turns CCW for a1' > a2')
   RabPayload rab_data{};
   std::array<Rgb, kLeds> leds{};
 };

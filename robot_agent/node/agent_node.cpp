@@ -1,1 +1,218 @@
-// placeholder
+#include "robot_agent/node/agent_node.hpp"
+
+#include <spdlog/spdlog.h>
+#include <swarm_msgs/swarm_msgsPubSubTypes.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+
+#include "idl/participant.hpp"
+#include "idl/qos.hpp"
+#include "idl/topics.hpp"
+
+namespace swarm::agent {
+namespace {
+
+namespace msg = swarm_msgs::msg;
+using Clock = std::chrono::steady_clock;
+
+// The newest readings sample, handed from the DDS listener thread to the control loop.
+template <class Sample>
+class Mailbox {
+ public:
+  void put(const Sample& sample) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      latest_ = sample;
+    }
+    ready_.notify_one();
+  }
+  // Waits up to `timeout` for a sample; the control loop also needs to wake to see a stop request.
+  std::optional<Sample> take(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait_for(lock, timeout, [this] { return latest_.has_value(); });
+    std::optional<Sample> out;
+    out.swap(latest_);
+    return out;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::optional<Sample> latest_;
+};
+
+std::vector<RabReading> to_readings(const std::vector<msg::RabPacket>& packets) {
+  std::vector<RabReading> out(packets.size());
+  for (std::size_t i = 0; i < packets.size(); ++i) {
+    out[i].range = packets[i].range();
+    out[i].horizontal_bearing = packets[i].horizontal_bearing();
+    out[i].vertical_bearing = packets[i].vertical_bearing();
+    out[i].data = packets[i].data();
+  }
+  return out;
+}
+
+std::array<std::uint8_t, 36> to_wire(const std::array<Rgb, kLeds>& leds) {
+  std::array<std::uint8_t, 36> out{};
+  for (std::size_t i = 0; i < kLeds; ++i) {
+    out[3 * i] = leds[i].r;
+    out[3 * i + 1] = leds[i].g;
+    out[3 * i + 2] = leds[i].b;
+  }
+  return out;
+}
+
+FootBotReadings to_readings(const msg::FootBotSensors& in) {
+  FootBotReadings out;
+  out.tick = in.tick();
+  out.time = in.time();
+  out.pose = Pose2{in.x(), in.y(), in.yaw()};
+  for (std::size_t s = 0; s < kProximitySensors; ++s) {
+    out.proximity[s].value = in.proximity()[s];
+    out.proximity[s].angle = in.proximity_angle()[s];
+  }
+  for (std::size_t g = 0; g < kGroundSensors; ++g) out.ground[g] = in.ground()[g];
+  out.rab = to_readings(in.rab());
+  return out;
+}
+
+FlightState to_flight_state(msg::FlightState state) {
+  switch (state) {
+    case msg::TAKING_OFF: return FlightState::TakingOff;
+    case msg::FLYING: return FlightState::Flying;
+    case msg::LANDING: return FlightState::Landing;
+    case msg::LANDED:
+    default: return FlightState::Landed;
+  }
+}
+
+msg::FlightMode to_wire(FlightMode mode) {
+  switch (mode) {
+    case FlightMode::GoTo: return msg::GO_TO;
+    case FlightMode::Velocity: return msg::VELOCITY;
+    case FlightMode::Land: return msg::LAND;
+    case FlightMode::Hold:
+    default: return msg::HOLD;
+  }
+}
+
+EyeBotReadings to_readings(const msg::EyeBotSensors& in) {
+  EyeBotReadings out;
+  out.tick = in.tick();
+  out.time = in.time();
+  out.x = in.x();
+  out.y = in.y();
+  out.z = in.z();
+  out.yaw = in.yaw();
+  out.altitude = in.altitude();
+  out.flight_state = to_flight_state(in.flight_state());
+  out.rab = to_readings(in.rab());
+  return out;
+}
+
+msg::FootBotCommand to_command(const std::string& robot, std::uint32_t tick, const FootBotActions& actions) {
+  msg::FootBotCommand out;
+  out.robot(robot);
+  out.tick(tick);
+  out.left_wheel_speed(actions.left_wheel_speed);
+  out.right_wheel_speed(actions.right_wheel_speed);
+  out.rab_data(actions.rab_data);
+  out.led_rgb(to_wire(actions.leds));
+  return out;
+}
+
+msg::EyeBotCommand to_command(const std::string& robot, std::uint32_t tick, const EyeBotActions& actions) {
+  msg::EyeBotCommand out;
+  out.robot(robot);
+  out.tick(tick);
+  out.mode(to_wire(actions.mode));
+  out.x(actions.x);
+  out.y(actions.y);
+  out.z(actions.z);
+  out.vx(actions.vx);
+  out.vy(actions.vy);
+  out.yaw(actions.yaw);
+  out.rab_data(actions.rab_data);
+  out.led_rgb(to_wire(actions.leds));
+  return out;
+}
+
+// The control loop, the same for both kinds: wait for readings, step the controller, answer with the tick.
+template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandType, class Controller>
+int control_loop(const AgentOptions& options, Controller& controller, const std::atomic<bool>& stop) {
+  wire::Participant participant(wire::ParticipantOptions{options.domain, "swarm_agent_" + options.robot_id});
+  Mailbox<SensorsMsg> mailbox;
+  wire::Writer<CommandMsg, CommandType> commands(participant, wire::command_topic(options.robot_id),
+                                                 wire::command_writer_qos());
+  wire::Reader<SensorsMsg, SensorsType> sensors(participant, wire::sensors_topic(options.robot_id),
+                                                wire::sensors_reader_qos(),
+                                                [&mailbox](const SensorsMsg& sample) { mailbox.put(sample); });
+  spdlog::info("{}: controller '{}' ready", options.robot_id, options.controller);
+
+  std::optional<std::uint32_t> last_tick;
+  double last_time = -1;
+  auto last_reading = Clock::now();
+  bool world_lost = false;
+  std::uint64_t answered = 0;
+  while (!stop) {
+    std::optional<SensorsMsg> sample = mailbox.take(std::chrono::milliseconds(100));
+    if (!sample) {
+      if (last_tick && !world_lost &&
+          std::chrono::duration<double>(Clock::now() - last_reading).count() > options.world_timeout) {
+        world_lost = true;
+        spdlog::warn("{}: no readings for {:.1f} s; waiting for the world to come back", options.robot_id,
+                     options.world_timeout);
+      }
+      continue;
+    }
+    last_reading = Clock::now();
+    if (world_lost) {
+      world_lost = false;
+      spdlog::info("{}: readings again at tick {}", options.robot_id, sample->tick());
+    }
+    if (last_tick && sample->tick() == *last_tick) continue;  // already answered
+    if (last_tick && sample->time() < last_time) {
+      spdlog::info("{}: the world restarted (tick {} after {})", options.robot_id, sample->tick(), *last_tick);
+    }
+    last_tick = sample->tick();
+    last_time = sample->time();
+    const auto actions = controller.step(to_readings(*sample));
+    commands.write(to_command(options.robot_id, sample->tick(), actions));
+    ++answered;
+  }
+  spdlog::info("{}: stopping after {} commands", options.robot_id, answered);
+  return 0;
+}
+
+}  // namespace
+
+std::uint64_t robot_seed(std::uint64_t scenario_seed, const std::string& robot_id) {
+  std::uint64_t hash = 14695981039346656037ULL;
+  for (unsigned char c : robot_id) hash = (hash ^ c) * 1099511628211ULL;
+  std::uint64_t z = scenario_seed ^ hash;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+int run_agent(const AgentOptions& options, const std::atomic<bool>& stop) {
+  const ControllerInfo* info = find_controller(options.controller);
+  if (info == nullptr) throw ParameterError("unknown controller '" + options.controller + "'");
+  ControllerContext context;
+  context.robot_id = options.robot_id;
+  context.seed = robot_seed(options.seed, options.robot_id);
+  context.tick_period = options.tick_period;
+  if (info->kind == Kind::FootBot) {
+    auto controller = info->make_foot_bot(options.params, context);
+    return control_loop<msg::FootBotSensors, msg::FootBotSensorsPubSubType, msg::FootBotCommand,
+                        msg::FootBotCommandPubSubType>(options, *controller, stop);
+  }
+  auto controller = info->make_eye_bot(options.params, context);
+  return control_loop<msg::EyeBotSensors, msg::EyeBotSensorsPubSubType, msg::EyeBotCommand,
+                      msg::EyeBotCommandPubSubType>(options, *controller, stop);
+}
+
+}  // namespace swarm::agent

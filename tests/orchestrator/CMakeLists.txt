@@ -1,1 +1,3 @@
-# tests for orchestrator
+swarm_add_test(test_metrics SOURCES test_metrics.cpp LIBS swarm_orchestration)
+swarm_add_test(test_trajectory SOURCES test_trajectory.cpp LIBS swarm_orchestration)
+swarm_add_test(test_process SOURCES test_process.cpp LIBS swarm_orchestration)

@@ -1,1 +1,9 @@
-# tests for world
+# Unit tests of the pure world models (no DDS, no Box2D): one binary per source, mirroring world/.
+swarm_add_test(test_foot_bot_drive SOURCES test_foot_bot_drive.cpp LIBS swarm_world_models)
+swarm_add_test(test_eye_bot_airframe SOURCES test_eye_bot_airframe.cpp LIBS swarm_world_models)
+swarm_add_test(test_obstacles SOURCES test_obstacles.cpp LIBS swarm_world_models)
+swarm_add_test(test_proximity SOURCES test_proximity.cpp LIBS swarm_world_models)
+swarm_add_test(test_positioning SOURCES test_positioning.cpp LIBS swarm_world_models)
+swarm_add_test(test_rab_medium SOURCES test_rab_medium.cpp LIBS swarm_world_models)
+
+# world simulation tests (lead)

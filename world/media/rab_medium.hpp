@@ -22,6 +22,8 @@ struct RabMediumParams {
   double noise_std_dev = 0.0;     // m, range noise; bearings get noise_std_dev / range rad
   double packet_drop_prob = 0.0;  // [0, 1]
   std::size_t max_packets_per_receiver = 64;  // the wire bound; the nearest ones are kept
+  double grid_cell_size = 0;      // m; 0 = the largest emitter range (never smaller than it)
+  bool use_grid = true;           // false: test every pair (the reference the grid is tested against)
 };
 
 struct RabDevice {
@@ -46,6 +48,7 @@ struct RabStats {
   std::uint64_t occluded = 0;
   std::uint64_t dropped = 0;
   std::uint64_t delivered = 0;
+  std::uint64_t truncated = 0;    // received but over max_packets_per_receiver (the farthest ones)
 };
 
 class RabMedium {

@@ -22,6 +22,9 @@ struct EyeBotAirframeParams {
   double climb_gain = 4.0;            // 1/s, climb-rate error -> vertical acceleration
   double takeoff_altitude = 0.05;     // m, above this the airframe counts as airborne
   double landed_altitude = 0.02;      // m, below this while landing it is landed (motors off)
+  double landing_speed = 0.3;         // m/s, descent rate in Land mode
+  double yaw_gain = 2.0;              // 1/s, yaw error -> yaw rate
+  double max_yaw_rate = 1.0;          // rad/s
 };
 
 EyeBotAirframeParams default_eye_bot_airframe();

@@ -29,8 +29,8 @@ struct DriveCoefficients {
 DriveCoefficients drive_coefficients(const FootBotDriveParams& params);
 
 struct WheelSpeeds {
-  double left = 0;   // alpha_1', rad/s
-  double right = 0;  // alpha_2', rad/s
+  double left = 0;   // alpha_2', rad/s
+  double right = 0;  // alpha_1', rad/s
 };
 
 // Integrates eq. (10) over dt (semi-implicit Euler, with the sgn() friction handled as Coulomb friction:
@@ -40,7 +40,8 @@ WheelSpeeds step_wheels(const FootBotDriveParams& params, const WheelSpeeds& cur
                         const WheelSpeeds& commanded, double dt);
 
 // Eq. (5): chassis forward speed v_A = r/2 (alpha_1' + alpha_2') and yaw rate beta' = r/(2l) (alpha_1' - alpha_2').
-// Wheel 1 is the left wheel (a positive alpha_1' - alpha_2' turns the robot counter-clockwise).
+// Wheel 1 is the right wheel: eq. (5) turns the robot counter-clockwise for alpha_1' > alpha_2', which is
+// what a faster right wheel does (the eqs. (10)-(12) dynamics are symmetric in the two wheels).
 struct ChassisVelocity {
   double forward = 0;   // m/s
   double yaw_rate = 0;  // rad/s

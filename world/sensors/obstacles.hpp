@@ -55,6 +55,7 @@ class ObstacleSet {
 
  private:
   double cell_size_;
+  double index_cell_size_ = 1.0;  // cell_size_, or larger when the circles spread over too many cells
   std::vector<CircleShape> circles_;
   std::vector<BoxShape> boxes_;
   // Uniform grid over circles (boxes are few and tested directly).

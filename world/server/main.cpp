@@ -1,1 +1,68 @@
-int main() { return 0; }
+// swarm_world: the world server process. Normally started by `swarm run`; can be started by hand with the
+// same scenario file the agents were configured from.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include "idl/participant.hpp"
+#include "scenario/scenario.hpp"
+#include "world/server/world_server.hpp"
+
+namespace {
+std::atomic<bool> stop_requested{false};
+extern "C" void on_signal(int) { stop_requested = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm_world: steps the ground physics, the eye-bot airframes, the sensors and the "
+               "range-and-bearing medium, and serves them to one agent process per robot over DDS"};
+  std::string scenario_path;
+  std::string out_dir = ".";
+  std::string mode;
+  double duration = -1;
+  long long seed = -1;
+  int domain = swarm::wire::default_domain();
+  double startup_timeout = 60;
+  std::string log_level = "info";
+  app.add_option("--scenario", scenario_path, "scenario file (.argos)")->required();
+  app.add_option("--out", out_dir, "output directory for poses.csv and world_result.json");
+  app.add_option("--mode", mode, "lockstep or realtime (default: the scenario's)");
+  app.add_option("--duration", duration, "simulated seconds (default: the scenario's length)");
+  app.add_option("--seed", seed, "random seed (default: the scenario's)");
+  app.add_option("--domain", domain, "DDS domain id");
+  app.add_option("--startup-timeout", startup_timeout, "wall seconds to wait for all agents");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  CLI11_PARSE(app, argc, argv);
+
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [world] [%l] %v");
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  try {
+    swarm::scenario::LoadOptions load;
+    if (seed >= 0) load.seed = static_cast<std::uint64_t>(seed);
+    const swarm::scenario::Scenario scenario = swarm::scenario::load_scenario(scenario_path, load);
+    swarm::world::ServerOptions options;
+    options.domain = domain;
+    options.out_dir = out_dir;
+    options.startup_timeout = startup_timeout;
+    options.mode = scenario.cosim.mode;
+    if (!mode.empty()) {
+      auto parsed = swarm::scenario::time_mode_from_string(mode);
+      if (!parsed) {
+        std::cerr << "swarm_world: error: --mode '" << mode << "' (allowed: lockstep, realtime)\n";
+        return 2;
+      }
+      options.mode = *parsed;
+    }
+    options.duration = duration >= 0 ? duration : scenario.experiment.length;
+    return static_cast<int>(swarm::world::run_world_server(scenario, options, stop_requested));
+  } catch (const std::exception& e) {
+    std::cerr << "swarm_world: error: " << e.what() << "\n";
+    return 2;
+  }
+}

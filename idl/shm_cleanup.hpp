@@ -1,0 +1,25 @@
+#pragma once
+// Fast DDS's shared-memory transport leaves files in /dev/shm when a process dies without closing its
+// participant (SIGKILL, abort). This removes exactly what dead processes left:
+//  - transport segments and ports whose lock file (`*_el`) no live process holds (what `fastdds shm clean`
+//    does), and
+//  - data-sharing segments (`fast_datasharing_<guid prefix>_<entity>`) of the given dead processes: bytes 4-5
+//    of a Fast DDS GUID prefix are the low 16 bits of the owner's pid, and these segments have no lock file.
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace swarm::wire {
+
+struct ShmCleanupReport {
+  std::vector<std::string> removed;  // file names under the directory
+};
+
+// `directory` is /dev/shm outside tests.
+ShmCleanupReport clean_stale_shm(const std::vector<pid_t>& dead_pids, const std::string& directory = "/dev/shm");
+
+// The Fast DDS files in `directory` (for tests and for the orchestrator's final check).
+std::vector<std::string> list_fastdds_shm(const std::string& directory = "/dev/shm");
+
+}  // namespace swarm::wire

@@ -1,0 +1,37 @@
+#pragma once
+// Formation metrics, computed from positions only (the trajectories in poses.csv), so they judge what the
+// robots did, not what the controllers believed.
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace swarm::orchestrator {
+
+struct LineMetrics {
+  std::size_t robots = 0;
+  double rms_distance = 0;        // m, RMS distance of the robots to their best-fit (total least squares) line
+  double mean_spacing = 0;        // m, between neighbours sorted along the line
+  double max_spacing_error = 0;   // max |spacing - d0| / d0 over neighbour pairs
+};
+
+// Needs at least two points.
+LineMetrics line_metrics(const std::vector<Eigen::Vector2d>& points, double d0);
+
+struct CircleMetrics {
+  std::size_t robots = 0;
+  double mean_radius = 0;         // m, about `center`
+  double radius_spread = 0;       // (max - min) / mean radius
+  double max_gap_error = 0;       // rad, max |angular gap - 2 pi / n| between neighbours around the circle
+  double mean_altitude = 0;       // m
+  double max_altitude_error = 0;  // m, max |z - target_altitude|
+};
+
+CircleMetrics circle_metrics(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector2d& center,
+                             double target_altitude);
+
+// Mean angular speed (rad/s, counter-clockwise positive) of points about `center` between two snapshots
+// `dt` apart, each angle change wrapped to (-pi, pi].
+double mean_angular_speed(const std::vector<Eigen::Vector3d>& before, const std::vector<Eigen::Vector3d>& after,
+                          const Eigen::Vector2d& center, double dt);
+
+}  // namespace swarm::orchestrator

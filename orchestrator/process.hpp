@@ -1,0 +1,59 @@
+#pragma once
+// Child processes of the orchestrator: started with their output in a log file, tied to the orchestrator's
+// life (PR_SET_PDEATHSIG: if `swarm` is killed, even with SIGKILL, its children get SIGTERM and close their
+// DDS participants cleanly), reaped, and stopped with a grace period before SIGKILL.
+#include <sys/types.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarm::orchestrator {
+
+struct ChildExit {
+  bool signaled = false;
+  int code = 0;    // exit code, or the signal number when signaled
+};
+
+struct Child {
+  std::string name;               // e.g. "world", "fb0"
+  std::vector<std::string> argv;
+  std::string log_path;
+  pid_t pid = -1;
+  std::optional<ChildExit> exit;  // set once reaped
+  bool running() const { return pid > 0 && !exit; }
+};
+
+class ProcessGroup {
+ public:
+  ProcessGroup() = default;
+  ~ProcessGroup();  // stops whatever is still running
+  ProcessGroup(const ProcessGroup&) = delete;
+  ProcessGroup& operator=(const ProcessGroup&) = delete;
+
+  // Starts argv[0] with argv; stdout and stderr go to log_path. Returns the child's index. Throws on failure.
+  std::size_t start(const std::string& name, const std::vector<std::string>& argv, const std::string& log_path);
+
+  // Reaps children that exited, without blocking. Returns the indices reaped by this call.
+  std::vector<std::size_t> poll();
+  // Blocks up to `timeout` for child `index` to exit.
+  bool wait(std::size_t index, std::chrono::milliseconds timeout);
+
+  void signal(std::size_t index, int signo);
+  // SIGTERM to every running child, then SIGKILL to those still running after `grace`.
+  void stop_all(std::chrono::milliseconds grace);
+
+  const Child& child(std::size_t index) const { return children_[index]; }
+  std::size_t size() const { return children_.size(); }
+  // Pids of children that did not exit on their own accord (killed by a signal).
+  std::vector<pid_t> killed_pids() const;
+
+ private:
+  std::vector<Child> children_;
+};
+
+// Directory holding the running executable (to find swarm_world and swarm_agent beside swarm).
+std::string executable_dir();
+
+}  // namespace swarm::orchestrator

@@ -1,0 +1,27 @@
+#pragma once
+// `swarm run`: one experiment end to end. Validates everything before any process starts, starts the world
+// and one agent per robot, shows progress, stops everything at the end or on a signal (no orphans, no stale
+// shared memory), and writes summary.json beside the world's poses.csv.
+#include <atomic>
+#include <optional>
+#include <string>
+
+namespace swarm::orchestrator {
+
+struct RunOptions {
+  std::string scenario_path;
+  std::string out_dir = "out";
+  std::optional<double> duration;     // simulated s, overrides the scenario's length
+  std::optional<std::uint64_t> seed;
+  std::optional<std::string> mode;    // lockstep | realtime
+  std::optional<int> domain;          // DDS domain; default: SWARM_DOMAIN or derived from the pid
+  std::string bin_dir;                // where swarm_world and swarm_agent are; default: beside this executable
+  bool progress = true;
+  double startup_timeout = 60;        // wall s for every agent to connect
+};
+
+// Returns the process exit code: 0 completed, 1 the run failed, 2 bad input (nothing was started),
+// 130 interrupted.
+int run_experiment(const RunOptions& options, const std::atomic<bool>& stop);
+
+}  // namespace swarm::orchestrator

@@ -1,0 +1,30 @@
+#pragma once
+// The DDS face of one robot's controller: readings in from rt/<id>/sensors, actions out on rt/<id>/cmd.
+// Event-driven: the agent wakes once per readings sample and answers it with a command carrying the same
+// tick. It takes time only from the readings, never from the wall clock, so a lockstep run is reproducible;
+// the same loop serves a realtime world or a hardware bridge, which it cannot tell apart.
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "robot_agent/control_interface/controller.hpp"
+
+namespace swarm::agent {
+
+struct AgentOptions {
+  std::string robot_id;
+  std::string controller;
+  Params params;
+  std::uint64_t seed = 0;        // the scenario seed; the controller gets one derived from (seed, robot id)
+  int domain = 0;
+  double tick_period = 0.1;      // s
+  double world_timeout = 2.0;    // wall s of silence after which the agent reports the world lost
+};
+
+// Seed of a robot's controller, from the scenario seed and the robot id (FNV-1a + splitmix64).
+std::uint64_t robot_seed(std::uint64_t scenario_seed, const std::string& robot_id);
+
+// Runs until `stop`. Returns a process exit code. Throws ParameterError for bad controller parameters.
+int run_agent(const AgentOptions& options, const std::atomic<bool>& stop);
+
+}  // namespace swarm::agent

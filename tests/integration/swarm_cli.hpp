@@ -1,0 +1,123 @@
+#pragma once
+// Runs the real `swarm` binary as a child process for the integration tests, with its stderr captured.
+#include <dirent.h>
+#include <poll.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "idl/shm_cleanup.hpp"
+#include "orchestrator/process.hpp"
+
+namespace swarm::testing {
+
+inline std::string bin(const std::string& name) { return std::string(SWARM_BIN_DIR) + "/" + name; }
+inline std::string source(const std::string& path) { return std::string(SWARM_SOURCE_DIR) + "/" + path; }
+
+// A fresh output directory per test under the build tree's temp area.
+inline std::string fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("swarm_it_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CliResult {
+  int exit_code = -1;
+  bool signaled = false;
+  std::string output;  // stdout + stderr
+};
+
+// Starts `swarm args...`; the caller may watch it run before calling finish().
+class SwarmCli {
+ public:
+  SwarmCli(const std::vector<std::string>& args, const std::string& log) : log_(log) {
+    std::vector<std::string> argv = {bin("swarm")};
+    argv.insert(argv.end(), args.begin(), args.end());
+    index_ = group_.start("swarm", argv, log_);
+  }
+  pid_t pid() const { return group_.child(index_).pid; }
+  bool running() { group_.poll(); return group_.child(index_).running(); }
+  void signal(int signo) { group_.signal(index_, signo); }
+  CliResult finish(std::chrono::seconds timeout) {
+    CliResult result;
+    if (!group_.wait(index_, timeout)) {
+      group_.stop_all(std::chrono::milliseconds(3000));
+      result.output = "timed out\n" + read_file(log_);
+      return result;
+    }
+    result.exit_code = group_.child(index_).exit->code;
+    result.signaled = group_.child(index_).exit->signaled;
+    result.output = read_file(log_);
+    return result;
+  }
+
+ private:
+  orchestrator::ProcessGroup group_;
+  std::size_t index_ = 0;
+  std::string log_;
+};
+
+inline CliResult run_swarm(const std::vector<std::string>& args, const std::string& log,
+                           std::chrono::seconds timeout = std::chrono::seconds(300)) {
+  SwarmCli cli(args, log);
+  return cli.finish(timeout);
+}
+
+// Pids of the running processes called `comm` (as in /proc/<pid>/comm) whose parent is `parent`.
+inline std::vector<pid_t> children_named(pid_t parent, const std::string& comm) {
+  std::vector<pid_t> out;
+  DIR* proc = ::opendir("/proc");
+  if (proc == nullptr) return out;
+  while (dirent* entry = ::readdir(proc)) {
+    const std::string name = entry->d_name;
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat("/proc/" + name + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    // pid (comm) state ppid ...
+    const auto open = line.find('(');
+    const auto close = line.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    const std::string proc_comm = line.substr(open + 1, close - open - 1);
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (proc_comm == comm && (parent == 0 || ppid == parent) && state != 'Z') out.push_back(std::stoi(name));
+  }
+  ::closedir(proc);
+  return out;
+}
+
+// Waits for any process (not only a child) to exit, through a pidfd. True if it is gone.
+inline bool wait_for_exit(pid_t pid, std::chrono::milliseconds timeout) {
+  const int fd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+  if (fd < 0) return true;  // no such process
+  pollfd p{fd, POLLIN, 0};
+  const int ready = ::poll(&p, 1, static_cast<int>(timeout.count()));
+  ::close(fd);
+  return ready > 0;
+}
+
+// Fast DDS shared-memory files currently in /dev/shm.
+inline std::set<std::string> shm_files() {
+  const auto names = wire::list_fastdds_shm();
+  return std::set<std::string>(names.begin(), names.end());
+}
+
+}  // namespace swarm::testing

@@ -1,0 +1,85 @@
+// Bad input to `swarm run`: one clear line naming the problem, a non-zero exit, and no process started.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "swarm_cli.hpp"
+
+namespace swarm::testing {
+namespace {
+
+// The thesis scenario with one substitution applied, written to a scratch file.
+std::string thesis_with(const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = read_file(source("experiments/thesis.argos"));
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("thesis.argos has no '" + from + "'");
+  text.replace(at, from.size(), to);
+  const std::string path = fresh_dir("cli_" + name) + "/" + name + ".argos";
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct BadCase {
+  std::string name;
+  std::string scenario;       // path
+  std::string expected;       // substring of the error line
+};
+
+void expect_clean_refusal(const BadCase& c) {
+  const std::string out = fresh_dir("cli_out_" + c.name);
+  const CliResult r = run_swarm({"run", c.scenario, "--out", out + "/run", "--quiet"}, out + "/swarm.log",
+                                std::chrono::seconds(60));
+  EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.output;
+  // Exactly one line, saying what is wrong.
+  ASSERT_FALSE(r.output.empty()) << c.name;
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << c.name << ": " << r.output;
+  EXPECT_EQ(r.output.rfind("swarm: error: ", 0), 0u) << c.name << ": " << r.output;
+  EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.name << ": expected '" << c.expected << "' in "
+                                                         << r.output;
+  // Nothing was started.
+  EXPECT_FALSE(std::filesystem::exists(out + "/run/logs/world.log")) << c.name;
+}
+
+TEST(CliErrors, MissingFile) {
+  expect_clean_refusal({"missing", "/nonexistent/thesis.argos", "/nonexistent/thesis.argos"});
+}
+
+TEST(CliErrors, MalformedXml) {
+  expect_clean_refusal({"malformed", thesis_with("malformed", "</arena>", "</arina>"), "malformed.argos"});
+}
+
+TEST(CliErrors, UnknownRobotKind) {
+  expect_clean_refusal(
+      {"kind", thesis_with("kind", "<eye-bot id=\"eb0\"", "<kilobot id=\"kb0\" /><eye-bot id=\"eb0\""),
+       "unknown entity 'kilobot'"});
+}
+
+TEST(CliErrors, DuplicateRobotId) {
+  expect_clean_refusal({"dup", thesis_with("dup", "<eye-bot id=\"eb1\"", "<eye-bot id=\"eb0\""), "eb0"});
+}
+
+TEST(CliErrors, NegativeParameter) {
+  expect_clean_refusal({"negative", thesis_with("negative", "k=\"7\"", "k=\"-7\""), "'k'"});
+}
+
+TEST(CliErrors, NanParameter) {
+  expect_clean_refusal({"nan", thesis_with("nan", "c=\"1\"", "c=\"nan\""), "'c'"});
+}
+
+TEST(CliErrors, NanScenarioNumber) {
+  expect_clean_refusal({"nan_length", thesis_with("nan_length", "length=\"60\"", "length=\"nan\""), "length"});
+}
+
+TEST(CliErrors, BadModeFlag) {
+  const std::string out = fresh_dir("cli_mode");
+  const CliResult r = run_swarm({"run", source("experiments/thesis.argos"), "--out", out + "/run", "--mode", "turbo"},
+                                out + "/swarm.log", std::chrono::seconds(60));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("turbo"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out + "/run/logs/world.log"));
+}
+
+}  // namespace
+}  // namespace swarm::testing

@@ -1,0 +1,180 @@
+// The thesis scenario end to end as real processes over Fast DDS: 1 world + 8 agents + the orchestrator.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <swarm_msgs/swarm_msgsPubSubTypes.h>
+
+#include <condition_variable>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "idl/participant.hpp"
+#include "idl/qos.hpp"
+#include "idl/topics.hpp"
+#include "orchestrator/metrics.hpp"
+#include "orchestrator/trajectory.hpp"
+#include "swarm_cli.hpp"
+
+namespace swarm::testing {
+namespace {
+
+namespace msg = swarm_msgs::msg;
+
+// Waits for the world's status topic to report a tick past `tick` (an event, not a sleep).
+class StatusProbe {
+ public:
+  explicit StatusProbe(int domain)
+      : participant_(wire::ParticipantOptions{domain, "test_probe", true}),
+        reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
+                [this](const msg::WorldStatus& s) {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  latest_tick_ = std::max(latest_tick_, s.tick());
+                  alive_ = s.alive();
+                  changed_.notify_all();
+                }) {}
+  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return latest_tick_ > tick; });
+  }
+  std::uint32_t alive() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return alive_;
+  }
+
+ private:
+  wire::Participant participant_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::uint32_t latest_tick_ = 0;
+  std::uint32_t alive_ = 0;
+  wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
+};
+
+bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
+
+TEST(ThesisRun, FootBotsFormALineAndEyeBotsOrbitOnACircle) {
+  const std::string out = fresh_dir("thesis");
+  const auto shm_before = shm_files();
+  const int domain = 201;
+  StatusProbe probe(domain);
+  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--domain", std::to_string(domain)},
+               out + "/swarm.log");
+
+  // While it runs: one world and eight agents, each its own process, children of the orchestrator.
+  ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
+  const auto worlds = children_named(cli.pid(), "swarm_world");
+  const auto agents = children_named(cli.pid(), "swarm_agent");
+  EXPECT_EQ(worlds.size(), 1u);
+  EXPECT_EQ(agents.size(), 8u);
+  EXPECT_EQ(probe.alive(), 8u);
+
+  const CliResult result = cli.finish(std::chrono::seconds(300));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+
+  // Nothing left behind.
+  for (pid_t pid : worlds) EXPECT_FALSE(process_exists(pid)) << pid;
+  for (pid_t pid : agents) EXPECT_FALSE(process_exists(pid)) << pid;
+  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+
+  // The formation, judged from the trajectories themselves.
+  const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/poses.csv");
+  ASSERT_EQ(t.by_robot.size(), 8u);
+  EXPECT_EQ(t.ticks.back(), 600u);  // 60 s at 10 ticks/s
+  std::vector<Eigen::Vector2d> line;
+  std::vector<Eigen::Vector3d> circle, circle_before;
+  for (const auto& [id, rows] : t.by_robot) {
+    ASSERT_EQ(rows.size(), t.ticks.size()) << id;
+    EXPECT_TRUE(rows.back().alive) << id;
+    if (rows.back().kind == "foot-bot") line.emplace_back(rows.back().x, rows.back().y);
+    if (rows.back().kind == "eye-bot") {
+      circle.emplace_back(rows.back().x, rows.back().y, rows.back().z);
+      const auto& earlier = rows[rows.size() - 11];  // 1 s before the end
+      circle_before.emplace_back(earlier.x, earlier.y, earlier.z);
+    }
+  }
+  ASSERT_EQ(line.size(), 4u);
+  ASSERT_EQ(circle.size(), 4u);
+  const orchestrator::LineMetrics lm = orchestrator::line_metrics(line, 1.0);
+  EXPECT_LT(lm.rms_distance, 0.05);
+  EXPECT_LT(lm.max_spacing_error, 0.10);
+  const orchestrator::CircleMetrics cm = orchestrator::circle_metrics(circle, {0, 0}, 3.0);
+  EXPECT_LT(cm.max_altitude_error, 0.1);
+  EXPECT_LT(cm.radius_spread, 0.05);
+  EXPECT_LT(cm.max_gap_error * 180 / M_PI, 10.0);
+  const double omega = orchestrator::mean_angular_speed(circle_before, circle, {0, 0}, 1.0);
+  EXPECT_GT(std::abs(omega), 0.05) << "eye-bots stopped orbiting";
+
+  // summary.json carries the same judgement, and the run's facts.
+  const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_EQ(summary["mode"], "lockstep");
+  EXPECT_EQ(summary["seed"], 124);
+  EXPECT_EQ(summary["ticks"], 600);
+  EXPECT_TRUE(summary["completed"].get<bool>());
+  EXPECT_GT(summary["real_time_factor"].get<double>(), 1.0);
+  EXPECT_EQ(summary["robots"].size(), 8u);
+  EXPECT_NEAR(summary["formation"]["sdl"]["rms_distance_to_line"].get<double>(), lm.rms_distance, 1e-5);
+  EXPECT_NEAR(summary["formation"]["ebc"]["radius_spread"].get<double>(), cm.radius_spread, 1e-5);
+  EXPECT_EQ(summary["messages"]["missed_commands"], 0);
+}
+
+TEST(ThesisRun, LockstepRerunsAreByteIdenticalAndTheSeedMatters) {
+  const std::string a = fresh_dir("det_a"), b = fresh_dir("det_b"), c = fresh_dir("det_c");
+  const std::string scenario = source("experiments/thesis.argos");
+  for (const auto& [dir, seed] : {std::pair{a, "7"}, std::pair{b, "7"}, std::pair{c, "8"}}) {
+    const CliResult r = run_swarm({"run", scenario, "--out", dir, "--duration", "20", "--seed", seed, "--quiet",
+                                   "--domain", "202"},
+                                  dir + "/swarm.log");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  const std::string poses_a = read_file(a + "/poses.csv");
+  ASSERT_GT(poses_a.size(), 1000u);
+  EXPECT_EQ(poses_a, read_file(b + "/poses.csv"));
+  EXPECT_NE(poses_a, read_file(c + "/poses.csv"));
+}
+
+TEST(ThesisRun, CtrlCStopsEverythingAndLeavesNothingBehind) {
+  const std::string out = fresh_dir("sigint");
+  const auto shm_before = shm_files();
+  const int domain = 203;
+  StatusProbe probe(domain);
+  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", "100000", "--domain",
+                std::to_string(domain), "--quiet"},
+               out + "/swarm.log");
+  ASSERT_TRUE(probe.wait_for_tick(20, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
+  const auto agents = children_named(cli.pid(), "swarm_agent");
+  const auto worlds = children_named(cli.pid(), "swarm_world");
+  ASSERT_EQ(agents.size(), 8u);
+  cli.signal(SIGINT);
+  const CliResult result = cli.finish(std::chrono::seconds(60));
+  EXPECT_EQ(result.exit_code, 130) << result.output;
+  for (pid_t pid : agents) EXPECT_FALSE(process_exists(pid)) << pid;
+  for (pid_t pid : worlds) EXPECT_FALSE(process_exists(pid)) << pid;
+  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_FALSE(summary["completed"].get<bool>());
+  EXPECT_GT(summary["ticks"].get<int>(), 20);
+}
+
+TEST(ThesisRun, KilledOrchestratorTakesItsChildrenAlong) {
+  const std::string out = fresh_dir("sigkill");
+  const auto shm_before = shm_files();
+  const int domain = 204;
+  StatusProbe probe(domain);
+  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", "100000", "--domain",
+                std::to_string(domain), "--quiet"},
+               out + "/swarm.log");
+  ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
+  const auto agents = children_named(cli.pid(), "swarm_agent");
+  const auto worlds = children_named(cli.pid(), "swarm_world");
+  ASSERT_EQ(agents.size(), 8u);
+  cli.signal(SIGKILL);
+  const CliResult result = cli.finish(std::chrono::seconds(30));
+  EXPECT_TRUE(result.signaled);
+  // PR_SET_PDEATHSIG sends each child SIGTERM; they close their participants and exit. They are no longer
+  // anyone's children we can wait for, so wait on their pidfds.
+  for (pid_t pid : agents) EXPECT_TRUE(wait_for_exit(pid, std::chrono::seconds(20))) << pid;
+  for (pid_t pid : worlds) EXPECT_TRUE(wait_for_exit(pid, std::chrono::seconds(20))) << pid;
+  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+}
+
+}  // namespace
+}  // namespace swarm::testing
