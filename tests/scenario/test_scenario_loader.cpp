@@ -128,7 +128,7 @@ TEST(ScenarioThesis, LoadsTheSeedThesisSwarm) {
   EXPECT_EQ(circle->actuators, (std::vector<std::string>{"quadrotor_position", "range_and_bearing"}));
 
   EXPECT_EQ(s.arena.size, Eigen::Vector3d(8, 8, 4));
-  EXPECT_EQ(s.arena.center, Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(s.arena.center, Eigen::Vector3d(0, 0, 2));
   ASSERT_EQ(s.arena.boxes.size(), 4u);
   std::set<std::string> walls;
   for (const BoxDef& box : s.arena.boxes) {

@@ -1,0 +1,151 @@
+// The controller registry and resolve_params: what exists, the defaults, and one-line errors for bad values.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "robot_agent/control_interface/controller.hpp"
+#include "robot_agent/controllers/eye_bot_circle.hpp"
+#include "robot_agent/controllers/line_formation.hpp"
+
+namespace swarm::agent {
+namespace {
+
+const ControllerInfo& line() { return *find_controller("spring_damper_line"); }
+const ControllerInfo& circle() { return *find_controller("eye_bot_circle"); }
+
+std::string error_of(const ControllerInfo& info, const Params& params) {
+  try {
+    resolve_params(info, params);
+  } catch (const ParameterError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+ControllerContext context_for(const std::string& id) {
+  ControllerContext context;
+  context.robot_id = id;
+  return context;
+}
+
+TEST(Registry, ListsBothControllers) {
+  ASSERT_EQ(controller_registry().size(), 2u);
+  ASSERT_NE(find_controller("spring_damper_line"), nullptr);
+  ASSERT_NE(find_controller("eye_bot_circle"), nullptr);
+  EXPECT_EQ(find_controller("nope"), nullptr);
+  EXPECT_EQ(line().kind, Kind::FootBot);
+  EXPECT_TRUE(static_cast<bool>(line().make_foot_bot));
+  EXPECT_FALSE(static_cast<bool>(line().make_eye_bot));
+  EXPECT_EQ(circle().kind, Kind::EyeBot);
+  EXPECT_TRUE(static_cast<bool>(circle().make_eye_bot));
+  EXPECT_FALSE(static_cast<bool>(circle().make_foot_bot));
+  EXPECT_FALSE(line().description.empty());
+  EXPECT_FALSE(circle().description.empty());
+}
+
+TEST(Registry, ParamsAreDocumentedAndDefaultsInRange) {
+  for (const ControllerInfo& info : controller_registry()) {
+    std::set<std::string> names;
+    for (const ParamInfo& param : info.params) {
+      EXPECT_TRUE(names.insert(param.name).second) << info.name << ": duplicate " << param.name;
+      EXPECT_FALSE(param.doc.empty()) << param.name;
+      EXPECT_LE(param.min, param.default_value) << param.name;
+      EXPECT_LE(param.default_value, param.max) << param.name;
+    }
+  }
+  std::set<std::string> line_names;
+  for (const ParamInfo& param : line().params) line_names.insert(param.name);
+  for (const char* name : {"k", "c", "lambda", "d0", "sensing_range", "k_bend", "k_avoid", "k_gather", "drag",
+                           "max_speed", "max_turn_rate", "max_wheel_speed", "wheel_mass", "body_mass",
+                           "half_axle", "wheel_radius", "neighbour_timeout", "rate_filter"}) {
+    EXPECT_TRUE(line_names.count(name)) << name;
+  }
+  std::set<std::string> circle_names;
+  for (const ParamInfo& param : circle().params) circle_names.insert(param.name);
+  for (const char* name : {"altitude", "radius", "orbit_speed", "centre_x", "centre_y", "k_spacing", "k_radial",
+                           "max_speed", "altitude_tolerance", "neighbour_timeout"}) {
+    EXPECT_TRUE(circle_names.count(name)) << name;
+  }
+}
+
+TEST(ResolveParams, MissingTakeTheDefaults) {
+  const auto values = resolve_params(line(), {});
+  EXPECT_EQ(values.at("k"), 7.0);
+  EXPECT_EQ(values.at("c"), 1.0);
+  EXPECT_EQ(values.at("lambda"), 4.0);
+  EXPECT_EQ(values.at("d0"), 1.0);
+  EXPECT_EQ(values.at("sensing_range"), 3.0);
+  const LineFormationParams params = line_formation_params(values);
+  const LineFormationParams defaults = default_line_formation_params();
+  EXPECT_EQ(params.drive.drag, defaults.drive.drag);
+  EXPECT_EQ(params.k_bend, defaults.k_bend);
+  EXPECT_EQ(params.drive.wheel_radius, 0.032);
+  const auto circle_values = resolve_params(circle(), {});
+  EXPECT_EQ(circle_values.at("altitude"), 3.0);
+  EXPECT_EQ(circle_values.at("radius"), 1.5);
+  EXPECT_EQ(circle_values.at("orbit_speed"), 0.3);
+}
+
+TEST(ResolveParams, ParsesNumbers) {
+  const auto values = resolve_params(line(), {{"k", "15"}, {"c", " 1.5 "}, {"lambda", "+4e0"}, {"d0", "0.9"}});
+  EXPECT_EQ(values.at("k"), 15.0);
+  EXPECT_EQ(values.at("c"), 1.5);
+  EXPECT_EQ(values.at("lambda"), 4.0);
+  EXPECT_EQ(values.at("d0"), 0.9);
+  const LineFormationParams params = line_formation_params(values);
+  EXPECT_EQ(params.drive.k, 15.0);
+  EXPECT_EQ(params.drive.c, 1.5);
+}
+
+TEST(ResolveParams, UnknownName) {
+  const std::string message = error_of(line(), {{"x", "1"}});
+  EXPECT_EQ(message.rfind("unknown parameter 'x' for controller 'spring_damper_line' (known: k, c, lambda, d0, ", 0),
+            0u)
+      << message;
+  EXPECT_NE(message.find("wheel_radius)"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
+TEST(ResolveParams, NotAFiniteNumber) {
+  for (const char* bad : {"nan", "NaN", "inf", "-inf", "abc", "7x", "7 7", "", "1e999", "0x", "--1"}) {
+    EXPECT_EQ(error_of(line(), {{"k", bad}}),
+              std::string("parameter 'k' of 'spring_damper_line': '") + bad + "' is not a finite number")
+        << bad;
+  }
+}
+
+TEST(ResolveParams, OutOfRange) {
+  EXPECT_EQ(error_of(line(), {{"k", "-1"}}),
+            "controller 'spring_damper_line': parameter 'k' = -1 is out of range [0, 1000]");
+  EXPECT_EQ(error_of(line(), {{"k", "1001"}}),
+            "controller 'spring_damper_line': parameter 'k' = 1001 is out of range [0, 1000]");
+  EXPECT_EQ(error_of(circle(), {{"radius", "0"}}),
+            "controller 'eye_bot_circle': parameter 'radius' = 0 is out of range [0.1, 1000]");
+  // The bounds themselves are allowed.
+  EXPECT_EQ(error_of(line(), {{"k", "0"}}), "");
+  EXPECT_EQ(error_of(line(), {{"k", "1000"}}), "");
+}
+
+TEST(Factories, BuildControllers) {
+  const auto foot_bot = line().make_foot_bot({{"k", "15"}, {"c", "1.5"}}, context_for("fb1"));
+  ASSERT_NE(foot_bot, nullptr);
+  const auto eye_bot = circle().make_eye_bot({{"radius", "2"}}, context_for("eb0"));
+  ASSERT_NE(eye_bot, nullptr);
+}
+
+TEST(Factories, CrossParameterRuleAndBadIds) {
+  try {
+    line().make_foot_bot({{"sensing_range", "0.8"}}, context_for("fb1"));
+    FAIL() << "sensing_range <= d0 accepted";
+  } catch (const ParameterError& error) {
+    EXPECT_STREQ(error.what(), "controller 'spring_damper_line': sensing_range = 0.8 must be greater than d0 = 1");
+  }
+  EXPECT_THROW(line().make_foot_bot({{"k", "nan"}}, context_for("fb1")), ParameterError);
+  EXPECT_THROW(line().make_foot_bot({}, context_for("footbot")), ParameterError);
+  EXPECT_THROW(circle().make_eye_bot({}, context_for("eb")), ParameterError);
+  EXPECT_THROW(circle().make_eye_bot({{"bogus", "1"}}, context_for("eb1")), ParameterError);
+}
+
+}  // namespace
+}  // namespace swarm::agent
