@@ -43,6 +43,26 @@ std::vector<std::string> list_fastdds_shm(const std::string& directory) {
   return names;
 }
 
+ShmCleanupReport remove_orphan_ports(const std::string& directory) {
+  ShmCleanupReport report;
+  const fs::path dir(directory);
+  static const std::regex port("^fastrtps_port[0-9]{1,5}$");
+  static const std::regex mutex("^sem\\.(fastrtps_port[0-9]{1,5})_mutex$");
+  std::error_code ec;
+  for (const std::string& name : list_fastdds_shm(directory)) {
+    std::smatch m;
+    if (std::regex_match(name, port)) {
+      if (!fs::exists(dir / (name + "_el"), ec)) {
+        remove(dir, name, report);
+        remove(dir, "sem." + name + "_mutex", report);
+      }
+    } else if (std::regex_match(name, m, mutex)) {
+      if (!fs::exists(dir / m[1].str(), ec) && !fs::exists(dir / (m[1].str() + "_el"), ec)) remove(dir, name, report);
+    }
+  }
+  return report;
+}
+
 ShmCleanupReport clean_stale_shm(const std::vector<pid_t>& dead_pids, const std::string& directory) {
   ShmCleanupReport report;
   const fs::path dir(directory);

@@ -19,6 +19,12 @@ struct ShmCleanupReport {
 // `directory` is /dev/shm outside tests.
 ShmCleanupReport clean_stale_shm(const std::vector<pid_t>& dead_pids, const std::string& directory = "/dev/shm");
 
+// Port segments (`fastrtps_port<N>` and its `sem.*_mutex`) whose lock file is gone. Fast DDS leaves these
+// when a process that had the port open was killed: the port's reference count in shared memory never drops
+// to zero, so the last process to close it does not remove it. A port in use always has its `_el` lock file,
+// so only lock-less ports are removed; call this when the processes that used them have exited.
+ShmCleanupReport remove_orphan_ports(const std::string& directory = "/dev/shm");
+
 // The Fast DDS files in `directory` (for tests and for the orchestrator's final check).
 std::vector<std::string> list_fastdds_shm(const std::string& directory = "/dev/shm");
 

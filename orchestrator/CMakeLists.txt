@@ -1,6 +1,8 @@
 # swarm_orchestration: process supervision, metrics and reports, unit-testable without starting a swarm.
 add_library(swarm_orchestration STATIC
   process.cpp
+  control.cpp
+  supervisor.cpp
   metrics.cpp
   trajectory.cpp
   summary.cpp

@@ -5,12 +5,59 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <optional>
 
+#include "orchestrator/control.hpp"
 #include "orchestrator/run.hpp"
 
 namespace {
 std::atomic<bool> stop_requested{false};
 extern "C" void on_signal(int) { stop_requested = true; }
+
+// `swarm status` as a table.
+void print_status(const nlohmann::json& status) {
+  if (status.contains("tick")) {
+    std::printf("tick %u  t=%.1f s  x%.1f real time  alive %u/%zu\n", status["tick"].get<unsigned>(),
+                status["time"].get<double>(), status["real_time_factor"].get<double>(),
+                status["alive"].get<unsigned>(), status["robots"].size());
+  }
+  std::printf("%-16s %-9s %8s %-8s %-6s %10s %10s %8s %9s %9s\n", "robot", "kind", "pid", "process", "alive",
+              "last_tick", "cmds_in", "missed", "rejected", "restarts");
+  for (const auto& r : status["robots"]) {
+    const bool known = r.contains("alive");
+    std::printf("%-16s %-9s %8d %-8s %-6s %10s %10s %8s %9s %9d\n", r["robot"].get<std::string>().c_str(),
+                r["kind"].get<std::string>().c_str(), r["pid"].get<int>(), r["process"].get<std::string>().c_str(),
+                known ? (r["alive"].get<bool>() ? "yes" : "no") : "?",
+                known ? std::to_string(r["last_command_tick"].get<unsigned>()).c_str() : "-",
+                known ? std::to_string(r["commands_received"].get<unsigned>()).c_str() : "-",
+                known ? std::to_string(r["commands_missed"].get<unsigned>()).c_str() : "-",
+                known ? std::to_string(r["commands_rejected"].get<unsigned>()).c_str() : "-",
+                r["restarts"].get<int>());
+  }
+}
+
+int control(std::optional<pid_t> run, const std::string& request, bool json = false) {
+  try {
+    const nlohmann::json response = swarm::orchestrator::send_control(run, request);
+    if (!response.value("ok", false)) {
+      std::cerr << "swarm: error: " << response.value("message", std::string("refused")) << "\n";
+      return 1;
+    }
+    if (json) {
+      std::cout << response.dump() << "\n";
+    } else if (request == "status") {
+      print_status(response);
+    } else {
+      std::cout << response.value("message", std::string()) << "\n";
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "swarm: error: " << e.what() << "\n";
+    return 1;
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -33,7 +80,31 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--startup-timeout", run.startup_timeout, "wall seconds for every agent to connect");
   run_cmd->add_option("--bin-dir", run.bin_dir, "directory of swarm_world and swarm_agent");
   run_cmd->add_flag("--quiet", quiet, "no progress line");
+
+  // Control of a running `swarm run`, from another shell.
+  int run_pid = -1;
+  std::string robot;
+  CLI::App* status_cmd = app.add_subcommand("status", "robots, pids, liveness, last tick, messages of a running run");
+  status_cmd->add_option("--run", run_pid, "orchestrator pid of the run (default: the only run)");
+  bool status_json = false;
+  status_cmd->add_flag("--json", status_json, "print the status as one JSON object");
+  std::vector<std::pair<std::string, CLI::App*>> actions;
+  for (const auto& [name, help] : std::vector<std::pair<std::string, std::string>>{
+           {"kill", "SIGKILL a robot's agent (a crash)"},
+           {"stop", "SIGSTOP a robot's agent (a frozen robot)"},
+           {"cont", "SIGCONT a stopped agent"},
+           {"restart", "restart a robot's agent process"}}) {
+    CLI::App* cmd = app.add_subcommand(name, help);
+    cmd->add_option("robot", robot, "robot id, e.g. fb1")->required();
+    cmd->add_option("--run", run_pid, "orchestrator pid of the run (default: the only run)");
+    actions.emplace_back(name, cmd);
+  }
   CLI11_PARSE(app, argc, argv);
+  const std::optional<pid_t> run_selector = run_pid > 0 ? std::optional<pid_t>(run_pid) : std::nullopt;
+  if (status_cmd->parsed()) return control(run_selector, "status", status_json);
+  for (const auto& [name, cmd] : actions) {
+    if (cmd->parsed()) return control(run_selector, name + " " + robot);
+  }
 
   spdlog::set_pattern("[%H:%M:%S.%e] [swarm] [%l] %v");
   std::signal(SIGINT, on_signal);

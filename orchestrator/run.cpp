@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -19,7 +20,9 @@
 #include "idl/qos.hpp"
 #include "idl/shm_cleanup.hpp"
 #include "idl/topics.hpp"
+#include "orchestrator/control.hpp"
 #include "orchestrator/process.hpp"
+#include "orchestrator/supervisor.hpp"
 #include "orchestrator/summary.hpp"
 #include "orchestrator/trajectory.hpp"
 #include "robot_agent/control_interface/controller.hpp"
@@ -162,6 +165,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   StatusWatcher status(domain);
   const auto started = Clock::now();
   std::size_t world_index = 0;
+  AgentTable agents;
   try {
     world_index = processes.start(
         "world",
@@ -171,21 +175,32 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
         options.out_dir + "/logs/world.log");
     for (const auto& robot : scenario.robots) {
       const scenario::ControllerDef* def = scenario.find_controller(robot.controller);
-      std::vector<std::string> argv = {bin_dir + "/swarm_agent", "--id", robot.id, "--controller", def->name,
-                                       "--seed", std::to_string(seed), "--domain", std::to_string(domain),
-                                       "--tick-period",
-                                       format_number(1.0 / scenario.experiment.ticks_per_second)};
+      AgentEntry entry;
+      entry.robot = robot.id;
+      entry.kind = scenario::to_string(robot.kind);
+      entry.argv = {bin_dir + "/swarm_agent", "--id", robot.id, "--controller", def->name,
+                    "--seed", std::to_string(seed), "--domain", std::to_string(domain),
+                    "--tick-period", format_number(1.0 / scenario.experiment.ticks_per_second)};
       for (const auto& [name, value] : def->params) {
-        argv.push_back("--param");
-        argv.push_back(name + "=" + value);
+        entry.argv.push_back("--param");
+        entry.argv.push_back(name + "=" + value);
       }
-      processes.start(robot.id, argv, options.out_dir + "/logs/" + robot.id + ".log");
+      entry.child = processes.start(robot.id, entry.argv, options.out_dir + "/logs/" + robot.id + ".log");
+      agents.push_back(std::move(entry));
     }
   } catch (const std::exception& e) {
     std::cerr << "swarm: error: " << e.what() << "\n";
     processes.stop_all(std::chrono::milliseconds(2000));
     return 1;
   }
+  std::unique_ptr<ControlServer> control;
+  try {
+    control = std::make_unique<ControlServer>(nlohmann::json{
+        {"out", fs::absolute(options.out_dir).string()}, {"scenario", scenario_path}, {"domain", domain}});
+  } catch (const std::exception& e) {
+    spdlog::warn("no control channel ({}); swarm kill/stop/restart/status will not reach this run", e.what());
+  }
+  Supervisor supervisor(processes, agents, options.out_dir, started);
 
   // ---- watch ---------------------------------------------------------------------------------------------
   const bool tty = ::isatty(STDERR_FILENO) != 0;
@@ -193,24 +208,28 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
       static_cast<std::uint64_t>(std::llround(duration * scenario.experiment.ticks_per_second));
   auto next_progress = Clock::now();
   bool interrupted = false;
-  std::vector<std::string> unexpected_exits;
+  std::size_t next_fault = 0;
   while (processes.child(world_index).running()) {
     if (stop && !interrupted) {
       interrupted = true;
       if (options.progress) std::cerr << (tty ? "\n" : "") << "swarm: stopping\n";
       processes.signal(world_index, SIGTERM);  // the world writes what it has, then exits
     }
-    for (std::size_t i : processes.poll()) {
-      if (i == world_index) continue;
-      const Child& c = processes.child(i);
-      unexpected_exits.push_back(c.name);
-      spdlog::warn("agent {} exited ({} {}); see {}", c.name, c.exit->signaled ? "signal" : "code", c.exit->code,
-                   c.log_path);
+    supervisor.reap();
+    msg::WorldStatus s;
+    const bool have_status = status.latest(s);
+    if (have_status) supervisor.observe(s);
+    // Scheduled faults fire when the world reports their simulated time.
+    while (have_status && next_fault < scenario.faults.size() && scenario.faults[next_fault].time <= s.time()) {
+      const scenario::FaultDef& fault = scenario.faults[next_fault++];
+      supervisor.apply(scenario::to_string(fault.action), fault.robot, fault.chaos ? "chaos" : "schedule");
+    }
+    if (control) {
+      while (auto request = control->accept_request()) control->reply(supervisor.handle(*request));
     }
     if (options.progress && Clock::now() >= next_progress) {
-      msg::WorldStatus s;
       std::ostringstream line;
-      if (status.latest(s)) {
+      if (have_status) {
         line << "tick " << s.tick();
         if (total_ticks) line << "/" << total_ticks;
         line << "  t=" << std::fixed;
@@ -228,15 +247,22 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
       }
       next_progress = Clock::now() + (tty ? std::chrono::milliseconds(250) : std::chrono::seconds(2));
     }
-    processes.wait(world_index, std::chrono::milliseconds(50));
+    if (control) {
+      pollfd p{control->fd(), POLLIN, 0};
+      ::poll(&p, 1, 20);  // wakes at once for a control request; otherwise paces the loop
+    }
+    processes.wait(world_index, std::chrono::milliseconds(control ? 0 : 20));
   }
   if (options.progress && tty) std::cerr << "\n";
+  control.reset();  // no control requests once the run is over
 
   // ---- stop everything, leave nothing behind --------------------------------------------------------------
   processes.stop_all(std::chrono::milliseconds(3000));
   const wire::ShmCleanupReport cleanup = wire::clean_stale_shm(processes.killed_pids());
-  if (!cleanup.removed.empty()) {
-    spdlog::info("removed {} stale shared-memory files of killed processes", cleanup.removed.size());
+  const wire::ShmCleanupReport orphans = wire::remove_orphan_ports();
+  if (!cleanup.removed.empty() || !orphans.removed.empty()) {
+    spdlog::info("removed {} stale shared-memory files left by killed processes",
+                 cleanup.removed.size() + orphans.removed.size());
   }
 
   const ChildExit world_exit = *processes.child(world_index).exit;
@@ -263,7 +289,8 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   }
   nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list);
   summary["domain"] = domain;
-  summary["agents_exited_early"] = unexpected_exits;
+  summary["faults"]["injected"] = supervisor.injected();
+  summary["faults"]["agent_exits"] = supervisor.exits();
   std::ofstream(options.out_dir + "/summary.json") << summary.dump(2) << "\n";
 
   const bool completed = summary.value("completed", false);

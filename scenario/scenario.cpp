@@ -5,8 +5,12 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <system_error>
@@ -45,6 +49,24 @@ std::optional<TimeMode> time_mode_from_string(const std::string& name) {
   return std::nullopt;
 }
 
+const char* to_string(FaultAction action) {
+  switch (action) {
+    case FaultAction::Kill: return "kill";
+    case FaultAction::Stop: return "stop";
+    case FaultAction::Continue: return "cont";
+    case FaultAction::Restart: return "restart";
+  }
+  return "?";
+}
+
+std::optional<FaultAction> fault_action_from_string(const std::string& name) {
+  if (name == "kill") return FaultAction::Kill;
+  if (name == "stop") return FaultAction::Stop;
+  if (name == "cont") return FaultAction::Continue;
+  if (name == "restart") return FaultAction::Restart;
+  return std::nullopt;
+}
+
 const ControllerDef* Scenario::find_controller(const std::string& id) const {
   for (const ControllerDef& controller : controllers) {
     if (controller.id == id) return &controller;
@@ -76,8 +98,13 @@ using detail::XMLElement;
 constexpr std::size_t kMaxFileBytes = 16u << 20;
 constexpr std::uint64_t kMaxRobots = 10000;
 constexpr std::size_t kMaxBoxes = 1000;
+constexpr std::size_t kMaxControllers = 1000;  // each new id is compared with the earlier ones
+constexpr std::size_t kMaxAttributes = 100;    // per element; see RawTextCheck
 constexpr std::size_t kMaxRobotIdLength = 15;
 constexpr std::size_t kMaxOtherIdLength = 63;
+// Box tests (draws times boxes + 1) that placing every <distribute> may take: about a second. 10000 robots among
+// 1000 boxes fit in it at 10 draws each; the thesis takes a few dozen.
+constexpr std::uint64_t kMaxPlacementWork = 100'000'000;
 
 // Allowed ranges, as the struct comments in scenario.hpp state them. Defaults live in the struct initialisers.
 const RealRange kLength{0, 1e7};  // s; 0 = unbounded
@@ -94,6 +121,11 @@ const IntRange kIterations{1, 100};
 const RealRange kUnitInterval{0, 1};
 const RealRange kTimeout{0, 60, true, false};
 const IntRange kLogEvery{1, 100000};
+
+// Farthest a gaussian draw lands from its mean, in standard deviations: PlacementRng::gaussian() draws
+// u1 >= 2^-53, so sqrt(-2 ln u1) <= 8.58. A distribution whose reach overflows a double could draw an infinite
+// pose (and an infinite yaw in degrees becomes a NaN in radians).
+constexpr double kGaussianReach = 9;
 
 constexpr const char* kRobotIdRule = "[A-Za-z0-9_]{1,15}, unique among all robots";
 // ARGoS device names. ARGoS has no eye-bot altimeter; ours is named after its robot as ARGoS names
@@ -192,6 +224,7 @@ class Loader {
     check_ids();
     check_controller_references();
     place_robots();
+    resolve_faults();
     return std::move(scenario_);
   }
 
@@ -222,6 +255,9 @@ class Loader {
     reader_.allow_attributes(controllers, {});
     for (const XMLElement* element = controllers.FirstChildElement(); element != nullptr;
          element = element->NextSiblingElement()) {
+      if (scenario_.controllers.size() == kMaxControllers) {
+        reader_.fail(*element, "too many controllers", "at most " + std::to_string(kMaxControllers));
+      }
       ControllerDef def;
       def.name = element->Name();
       // An XML name may hold '-', '.' or ':'; a registered controller name is snake_case.
@@ -474,6 +510,13 @@ class Loader {
                                  quoted(element.Attribute("max")) + " is below min " + quoted(element.Attribute("min")),
                                  "max >= min in every component");
         }
+        // A draw is min + (max - min) u: with an infinite width it is infinite, and an infinite yaw becomes NaN.
+        if (!std::isfinite(d.second[i] - d.first[i])) {
+          reader_.fail_attribute(element, "max",
+                                 quoted(element.Attribute("max")) + " - min " + quoted(element.Attribute("min")) +
+                                     " overflows a double",
+                                 "max - min a finite number in every component");
+        }
       }
     } else if (method == "gaussian") {
       reader_.allow_attributes(element, {"method", "mean", "std_dev"});
@@ -484,6 +527,14 @@ class Loader {
         if (d.second[i] < 0) {
           reader_.fail_attribute(element, "std_dev", quoted(element.Attribute("std_dev")) + " has a negative component",
                                  "std_dev >= 0 in every component");
+        }
+        // Decided here from the values, not by the draws, so that no seed loads a file another seed refuses.
+        if (!std::isfinite(std::abs(d.first[i]) + kGaussianReach * d.second[i])) {
+          reader_.fail_attribute(element, "std_dev",
+                                 quoted(element.Attribute("std_dev")) + " with mean " +
+                                     quoted(element.Attribute("mean")) + ": draws would overflow a double",
+                                 "|mean| + " + format_number(kGaussianReach) +
+                                     " std_dev a finite number in every component");
         }
       }
     } else if (method == "constant") {
@@ -547,7 +598,8 @@ class Loader {
   // <cosimulation><time mode=".." tick_deadline=".." liveliness_timeout=".."/><output log_every=".."/>
   void read_cosimulation(const XMLElement& cosim) {
     reader_.allow_attributes(cosim, {});
-    reader_.allow_children(cosim, {"time", "output"});
+    reader_.allow_children(cosim, {"time", "output", "faults"});
+    if (const XMLElement* faults = reader_.optional_child(cosim, "faults")) faults_ = faults;
     CosimDef& def = scenario_.cosim;
     if (const XMLElement* time = reader_.optional_child(cosim, "time")) {
       reader_.allow_attributes(*time, {"mode", "tick_deadline", "liveliness_timeout"});
@@ -566,6 +618,66 @@ class Loader {
       def.log_every =
           static_cast<int>(reader_.integer(*output, "log_every", kLogEvery, static_cast<std::uint64_t>(def.log_every)));
     }
+  }
+
+  // <faults>: fixed <fault>s, and <chaos> processes expanded from the seed once the robots are known.
+  void resolve_faults() {
+    if (faults_ == nullptr) return;
+    const XMLElement& faults = *faults_;
+    reader_.allow_attributes(faults, {});
+    reader_.allow_children(faults, {"fault", "chaos"});
+    static const RealRange kFaultTime{0, 1e7};
+    static const RealRange kRate{0, 1000, true, false};
+    auto action_of = [&](const XMLElement& e) {
+      const std::string name = reader_.required_text(e, "action", "kill, stop, cont or restart");
+      const auto action = fault_action_from_string(name);
+      if (!action) reader_.fail_attribute(e, "action", "unknown fault action " + quoted(name), "kill, stop, cont or restart");
+      return *action;
+    };
+    // A separate stream from placement's: adding a fault never moves a robot.
+    detail::PlacementRng rng(scenario_.experiment.random_seed ^ 0x6661756c74735eedULL);
+    for (const XMLElement* e = faults.FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+      reader_.allow_no_children(*e);
+      if (std::string(e->Name()) == "fault") {
+        reader_.allow_attributes(*e, {"time", "action", "robot"});
+        FaultDef fault;
+        fault.time = reader_.required_real(*e, "time", kFaultTime);
+        fault.action = action_of(*e);
+        fault.robot = reader_.required_text(*e, "robot", "a robot id");
+        if (scenario_.find_robot(fault.robot) == nullptr) {
+          reader_.fail_attribute(*e, "robot", "no robot " + quoted(fault.robot), "the id of a robot in <arena>");
+        }
+        scenario_.faults.push_back(fault);
+        continue;
+      }
+      reader_.allow_attributes(*e, {"action", "rate", "start", "end", "restart_after"});
+      const FaultAction action = action_of(*e);
+      if (action != FaultAction::Kill && action != FaultAction::Stop) {
+        reader_.fail_attribute(*e, "action", "chaos does " + quoted(to_string(action)), "kill or stop");
+      }
+      const double rate = reader_.required_real(*e, "rate", kRate);  // faults per simulated second
+      const double start = reader_.real(*e, "start", kFaultTime, 0.0);
+      const double end = reader_.required_real(*e, "end", kFaultTime);
+      if (end <= start) reader_.fail_attribute(*e, "end", "end must be after start", "a time > start");
+      const double restart_after = reader_.real(*e, "restart_after", kFaultTime, 0.0);  // 0: never
+      // A Poisson process: exponential gaps of mean 1 / rate.
+      for (double t = start - std::log(1.0 - rng.uniform01()) / rate; t < end;
+           t -= std::log(1.0 - rng.uniform01()) / rate) {
+        const auto index = static_cast<std::size_t>(rng.uniform01() * static_cast<double>(scenario_.robots.size()));
+        const std::string& robot = scenario_.robots[std::min(index, scenario_.robots.size() - 1)].id;
+        scenario_.faults.push_back({t, action, robot, true});
+        if (restart_after > 0) {
+          scenario_.faults.push_back({t + restart_after, action == FaultAction::Stop ? FaultAction::Continue
+                                                                                      : FaultAction::Restart,
+                                      robot, true});
+        }
+        if (scenario_.faults.size() > 100000) {
+          reader_.fail_attribute(*e, "rate", "more than 100000 faults", "a smaller rate or window");
+        }
+      }
+    }
+    std::stable_sort(scenario_.faults.begin(), scenario_.faults.end(),
+                     [](const FaultDef& a, const FaultDef& b) { return a.time < b.time; });
   }
 
   // Entity ids (robots, generated robots and boxes) are unique, as ARGoS requires; checked in file order.
@@ -648,6 +760,7 @@ class Loader {
 
     detail::PlacementRng rng(scenario_.experiment.random_seed);
     std::vector<std::vector<RobotDef>> generated(entries_.size());
+    std::uint64_t placement_work = 0;  // draws times (boxes + 1), against kMaxPlacementWork
     for (std::size_t e = 0; e < entries_.size(); ++e) {
       const auto* distribution = std::get_if<Distribution>(&entries_[e]);
       if (distribution == nullptr) continue;
@@ -656,6 +769,17 @@ class Loader {
         robot.id = id;
         Obstruction last;
         for (std::uint64_t trial = 0; trial < distribution->max_trials; ++trial) {
+          // Each draw is tested against every box: a file with many boxes and draws that seldom fit could keep
+          // every process that loads it busy for hours, so the whole placement has a budget.
+          placement_work += 1 + scenario_.arena.boxes.size();
+          if (placement_work > kMaxPlacementWork) {
+            reader_.fail_attribute(*distribution->entity, "quantity",
+                                   "placement takes too long: more than " + std::to_string(kMaxPlacementWork) +
+                                       " box tests before " + std::string(to_string(robot.kind)) + " " + quoted(id) +
+                                       " found a free pose",
+                                   "a distribution where most draws fit: widen it, lower quantity or max_trials, "
+                                   "or use fewer boxes");
+          }
           robot.position = distribution->position.sample(rng);
           robot.yaw = detail::yaw_from_degrees(distribution->orientation.sample(rng).x());
           last = occupancy.check(robot);
@@ -692,8 +816,115 @@ class Loader {
   const Reader& reader_;
   const LoadOptions& options_;
   Scenario scenario_;
+  const XMLElement* faults_ = nullptr;  // read after the robots are placed
   std::vector<ArenaEntry> entries_;  // robots and distributes, in file order
   std::vector<IdClaim> id_claims_;   // every entity id, in file order
+};
+
+// XML 1.0's Char production: #x9 | #xA | #xD | [#x20-#xD7FF] | [#xE000-#xFFFD] | [#x10000-#x10FFFF].
+bool is_xml_char(std::uint64_t code) {
+  return code == 0x9 || code == 0xA || code == 0xD || (code >= 0x20 && code <= 0xD7FF) ||
+         (code >= 0xE000 && code <= 0xFFFD) || (code >= 0x10000 && code <= 0x10FFFF);
+}
+
+// A pass over the raw text before tinyxml2 reads it, for what tinyxml2 lets through or handles badly:
+//  - character references to code points XML does not allow: tinyxml2 expands them unchecked, so "&#0;" ends a
+//    value there (length="10&#0;000" would silently read as 10) and "&#x110000;" becomes bytes that are not UTF-8;
+//  - elements with very many attributes: tinyxml2 compares each attribute with all the earlier ones of its
+//    element, so 100k attributes on one element take half a minute, and a 16 MB file of them hours.
+// Comments and CDATA sections are skipped: "&#" and "=" are only text there.
+class RawTextCheck {
+ public:
+  RawTextCheck(const std::string& text, const Reader& reader) : text_(text), reader_(reader) {}
+
+  void run() {
+    while (at_ < text_.size()) {
+      if (starts("<!--")) {
+        skip_past("-->");
+      } else if (starts("<![CDATA[")) {
+        skip_past("]]>");
+      } else if (text_[at_] == '<' && at_ + 1 < text_.size() && std::strchr("!?/", text_[at_ + 1]) == nullptr) {
+        start_tag();
+      } else if (text_[at_] == '&') {
+        reference();
+      } else {
+        advance();
+      }
+    }
+  }
+
+ private:
+  bool starts(const char* prefix) const { return text_.compare(at_, std::strlen(prefix), prefix) == 0; }
+
+  void advance() {
+    if (text_[at_] == '\n') ++line_;
+    ++at_;
+  }
+
+  void skip_past(const char* end) {
+    const std::size_t found = text_.find(end, at_);
+    const std::size_t stop = found == std::string::npos ? text_.size() : found + std::strlen(end);
+    while (at_ < stop) advance();
+  }
+
+  // From '<' to the '>' that ends the tag (or to a '<' that makes it malformed, which tinyxml2 reports).
+  void start_tag() {
+    const std::size_t tag_line = line_;
+    std::size_t attributes = 0;
+    char quote = 0;
+    advance();
+    while (at_ < text_.size()) {
+      const char c = text_[at_];
+      if (quote != 0) {
+        if (c == '&') {
+          reference();
+          continue;
+        }
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '=') {
+        if (++attributes > kMaxAttributes) {
+          reader_.fail("line " + std::to_string(tag_line),
+                       "more than " + std::to_string(kMaxAttributes) + " attributes on one element",
+                       "at most " + std::to_string(kMaxAttributes) + " per element");
+        }
+      } else if (c == '>' || c == '<') {
+        return;
+      }
+      advance();
+    }
+  }
+
+  // At '&': a character reference "&#N;" or "&#xH;" must name an XML character; anything else is left to tinyxml2.
+  void reference() {
+    if (!starts("&#")) {
+      advance();
+      return;
+    }
+    const std::size_t begin = at_;
+    const bool hex = at_ + 2 < text_.size() && text_[at_ + 2] == 'x';
+    std::size_t end = at_ + (hex ? 3 : 2);
+    std::uint64_t code = 0;
+    while (end < text_.size()) {
+      const auto c = static_cast<unsigned char>(text_[end]);
+      const int digit = std::isdigit(c) ? c - '0' : (hex && std::isxdigit(c)) ? (c | 0x20) - 'a' + 10 : -1;
+      if (digit < 0) break;
+      code = std::min<std::uint64_t>(code * (hex ? 16 : 10) + static_cast<unsigned>(digit), 0x110000);  // saturates
+      ++end;
+    }
+    if (end < text_.size() && text_[end] == ';' && !is_xml_char(code)) {
+      reader_.fail("line " + std::to_string(line_),
+                   "character reference " + quoted(text_.substr(begin, end + 1 - begin)) + " is not an XML character",
+                   "#x9, #xA, #xD, #x20-#xD7FF, #xE000-#xFFFD or #x10000-#x10FFFF");
+    }
+    at_ = end;
+  }
+
+  const std::string& text_;
+  const Reader& reader_;
+  std::size_t at_ = 0;
+  std::size_t line_ = 1;
 };
 
 }  // namespace
@@ -707,6 +938,7 @@ Scenario parse_scenario(const std::string& xml_text, const std::string& name, co
   if (const std::size_t nul = xml_text.find('\0'); nul != std::string::npos) {
     reader.fail("byte " + std::to_string(nul), "NUL character in the file", "a text XML file");
   }
+  RawTextCheck(xml_text, reader).run();
   tinyxml2::XMLDocument document;
   document.Parse(xml_text.data(), xml_text.size());
   if (document.Error()) {

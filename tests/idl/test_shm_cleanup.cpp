@@ -64,6 +64,23 @@ TEST_F(ShmCleanup, RemovesDataSharingSegmentsOfDeadPidsOnly) {
   EXPECT_EQ(list_fastdds_shm(dir_.string()).size(), 1u);
 }
 
+TEST_F(ShmCleanup, RemovesPortsWhoseLockFileIsGone) {
+  touch("fastrtps_port7415");  // orphan: no lock file
+  touch("sem.fastrtps_port7415_mutex");
+  touch("fastrtps_port7416");  // in use: has its lock file
+  touch("fastrtps_port7416_el");
+  touch("sem.fastrtps_port7416_mutex");
+  touch("sem.fastrtps_port7417_mutex");  // a mutex whose port is gone
+  const ShmCleanupReport report = remove_orphan_ports(dir_.string());
+  EXPECT_FALSE(exists("fastrtps_port7415"));
+  EXPECT_FALSE(exists("sem.fastrtps_port7415_mutex"));
+  EXPECT_FALSE(exists("sem.fastrtps_port7417_mutex"));
+  EXPECT_TRUE(exists("fastrtps_port7416"));
+  EXPECT_TRUE(exists("fastrtps_port7416_el"));
+  EXPECT_TRUE(exists("sem.fastrtps_port7416_mutex"));
+  EXPECT_EQ(report.removed.size(), 3u);
+}
+
 TEST_F(ShmCleanup, LeavesOtherFilesAlone) {
   touch("unrelated_segment");
   touch("fastrtps_not_a_segment_el");

@@ -4,3 +4,5 @@ swarm_add_test(test_thesis_run SOURCES test_thesis_run.cpp LIBS swarm_orchestrat
 swarm_add_test(test_cli_errors SOURCES test_cli_errors.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 120 SERIAL)
 add_dependencies(test_thesis_run swarm swarm_world swarm_agent)
 add_dependencies(test_cli_errors swarm swarm_world swarm_agent)
+swarm_add_test(test_faults SOURCES test_faults.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
+add_dependencies(test_faults swarm swarm_world swarm_agent)

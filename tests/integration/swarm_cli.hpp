@@ -1,11 +1,14 @@
 #pragma once
 // Runs the real `swarm` binary as a child process for the integration tests, with its stderr captured.
 #include <dirent.h>
+#include <swarm_msgs/swarm_msgsPubSubTypes.h>
 #include <poll.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -13,10 +16,15 @@
 #include <string>
 #include <vector>
 
+#include "idl/participant.hpp"
+#include "idl/qos.hpp"
 #include "idl/shm_cleanup.hpp"
+#include "idl/topics.hpp"
 #include "orchestrator/process.hpp"
 
 namespace swarm::testing {
+
+namespace msg = swarm_msgs::msg;
 
 inline std::string bin(const std::string& name) { return std::string(SWARM_BIN_DIR) + "/" + name; }
 inline std::string source(const std::string& path) { return std::string(SWARM_SOURCE_DIR) + "/" + path; }
@@ -77,6 +85,36 @@ inline CliResult run_swarm(const std::vector<std::string>& args, const std::stri
   SwarmCli cli(args, log);
   return cli.finish(timeout);
 }
+
+// Waits for the world's status topic to report a tick past `tick` (an event, not a sleep).
+class StatusProbe {
+ public:
+  explicit StatusProbe(int domain)
+      : participant_(wire::ParticipantOptions{domain, "test_probe", true}),
+        reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
+                [this](const msg::WorldStatus& s) {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  latest_tick_ = std::max(latest_tick_, s.tick());
+                  alive_ = s.alive();
+                  changed_.notify_all();
+                }) {}
+  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return latest_tick_ > tick; });
+  }
+  std::uint32_t alive() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return alive_;
+  }
+
+ private:
+  wire::Participant participant_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::uint32_t latest_tick_ = 0;
+  std::uint32_t alive_ = 0;
+  wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
+};
 
 // Pids of the running processes called `comm` (as in /proc/<pid>/comm) whose parent is `parent`.
 inline std::vector<pid_t> children_named(pid_t parent, const std::string& comm) {

@@ -1,53 +1,15 @@
 // The thesis scenario end to end as real processes over Fast DDS: 1 world + 8 agents + the orchestrator.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <swarm_msgs/swarm_msgsPubSubTypes.h>
 
-#include <condition_variable>
-#include <mutex>
 #include <nlohmann/json.hpp>
 
-#include "idl/participant.hpp"
-#include "idl/qos.hpp"
-#include "idl/topics.hpp"
 #include "orchestrator/metrics.hpp"
 #include "orchestrator/trajectory.hpp"
 #include "swarm_cli.hpp"
 
 namespace swarm::testing {
 namespace {
-
-namespace msg = swarm_msgs::msg;
-
-// Waits for the world's status topic to report a tick past `tick` (an event, not a sleep).
-class StatusProbe {
- public:
-  explicit StatusProbe(int domain)
-      : participant_(wire::ParticipantOptions{domain, "test_probe", true}),
-        reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
-                [this](const msg::WorldStatus& s) {
-                  std::lock_guard<std::mutex> lock(mutex_);
-                  latest_tick_ = std::max(latest_tick_, s.tick());
-                  alive_ = s.alive();
-                  changed_.notify_all();
-                }) {}
-  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return latest_tick_ > tick; });
-  }
-  std::uint32_t alive() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return alive_;
-  }
-
- private:
-  wire::Participant participant_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::uint32_t latest_tick_ = 0;
-  std::uint32_t alive_ = 0;
-  wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
-};
 
 bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
 

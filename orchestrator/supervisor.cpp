@@ -1,0 +1,137 @@
+#include "orchestrator/supervisor.hpp"
+
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <sstream>
+
+#include "idl/shm_cleanup.hpp"
+
+namespace swarm::orchestrator {
+
+Supervisor::Supervisor(ProcessGroup& processes, AgentTable& agents, std::string out_dir, Clock::time_point started)
+    : processes_(processes), agents_(agents), out_dir_(std::move(out_dir)), started_(started) {}
+
+double Supervisor::wall() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+
+AgentEntry* Supervisor::find(const std::string& robot) {
+  for (auto& agent : agents_) {
+    if (agent.robot == robot) return &agent;
+  }
+  return nullptr;
+}
+
+void Supervisor::reap() {
+  for (std::size_t index : processes_.poll()) {
+    for (const auto& agent : agents_) {
+      if (agent.child != index) continue;
+      const Child& c = processes_.child(index);
+      const std::string how = (c.exit->signaled ? "signal " : "code ") + std::to_string(c.exit->code);
+      exits_.push_back({{"robot", agent.robot}, {"pid", c.pid}, {"exit", how}, {"wall_time", wall()},
+                        {"time", have_status_ ? latest_.time() : 0.0}});
+      spdlog::warn("agent {} (pid {}) exited ({}); see {}", agent.robot, c.pid, how, c.log_path);
+      if (c.exit->signaled) wire::clean_stale_shm({c.pid});
+    }
+  }
+}
+
+void Supervisor::observe(const swarm_msgs::msg::WorldStatus& status) {
+  latest_ = status;
+  have_status_ = true;
+}
+
+nlohmann::json Supervisor::apply(const std::string& action, const std::string& robot, const std::string& source) {
+  AgentEntry* agent = find(robot);
+  if (agent == nullptr) return {{"ok", false}, {"message", "no robot '" + robot + "' in this run"}};
+  const bool running = processes_.child(agent->child).running();
+  const pid_t pid = processes_.child(agent->child).pid;
+  std::string message;
+  if (action == "kill") {
+    if (!running) return {{"ok", false}, {"message", robot + " is not running"}};
+    processes_.signal(agent->child, SIGKILL);
+    message = robot + ": killed (pid " + std::to_string(pid) + ")";
+  } else if (action == "stop") {
+    if (!running) return {{"ok", false}, {"message", robot + " is not running"}};
+    processes_.signal(agent->child, SIGSTOP);
+    agent->stopped = true;
+    message = robot + ": stopped (pid " + std::to_string(pid) + ")";
+  } else if (action == "cont") {
+    if (!running) return {{"ok", false}, {"message", robot + " is not running"}};
+    processes_.signal(agent->child, SIGCONT);
+    agent->stopped = false;
+    message = robot + ": continued (pid " + std::to_string(pid) + ")";
+  } else if (action == "restart") {
+    if (running) {
+      processes_.signal(agent->child, SIGCONT);
+      processes_.signal(agent->child, SIGTERM);
+      if (!processes_.wait(agent->child, std::chrono::milliseconds(2000))) {
+        processes_.signal(agent->child, SIGKILL);
+        processes_.wait(agent->child, std::chrono::milliseconds(2000));
+      }
+      reap();
+      if (const auto& exit = processes_.child(agent->child).exit; exit && exit->signaled) {
+        wire::clean_stale_shm({pid});
+      }
+    }
+    ++agent->restarts;
+    agent->stopped = false;
+    try {
+      agent->child = processes_.start(robot, agent->argv,
+                                      out_dir_ + "/logs/" + robot + ".restart" + std::to_string(agent->restarts) + ".log");
+    } catch (const std::exception& e) {
+      return {{"ok", false}, {"message", robot + ": restart failed: " + e.what()}};
+    }
+    message = robot + ": restarted (pid " + std::to_string(processes_.child(agent->child).pid) + ")";
+  } else {
+    return {{"ok", false}, {"message", "unknown action '" + action + "' (kill, stop, cont, restart, status)"}};
+  }
+  injected_.push_back({{"action", action}, {"robot", robot}, {"source", source}, {"pid", pid},
+                       {"wall_time", wall()}, {"time", have_status_ ? latest_.time() : 0.0},
+                       {"tick", have_status_ ? latest_.tick() : 0u}});
+  spdlog::info("{} ({})", message, source);
+  return {{"ok", true}, {"message", message}};
+}
+
+nlohmann::json Supervisor::status() const {
+  nlohmann::json robots = nlohmann::json::array();
+  for (const auto& agent : agents_) {
+    const Child& c = processes_.child(agent.child);
+    nlohmann::json r = {{"robot", agent.robot},
+                        {"kind", agent.kind},
+                        {"pid", c.pid},
+                        {"process", c.running() ? (agent.stopped ? "stopped" : "running") : "exited"},
+                        {"restarts", agent.restarts}};
+    if (have_status_) {
+      for (const auto& rs : latest_.robot_status()) {
+        if (rs.robot().to_string() != agent.robot) continue;
+        r["alive"] = rs.alive();
+        r["last_command_tick"] = rs.last_command_tick();
+        r["commands_received"] = rs.commands_received();
+        r["commands_missed"] = rs.commands_missed();
+        r["commands_rejected"] = rs.commands_rejected();
+      }
+    }
+    robots.push_back(r);
+  }
+  nlohmann::json out = {{"ok", true}, {"robots", robots}, {"wall_time", wall()}};
+  if (have_status_) {
+    out["tick"] = latest_.tick();
+    out["time"] = latest_.time();
+    out["real_time_factor"] = latest_.real_time_factor();
+    out["alive"] = latest_.alive();
+  }
+  return out;
+}
+
+nlohmann::json Supervisor::handle(const std::string& request) {
+  std::istringstream words(request);
+  std::string action, robot, extra;
+  words >> action >> robot >> extra;
+  if (action == "status" && robot.empty()) return status();
+  if (action.empty() || robot.empty() || !extra.empty()) {
+    return {{"ok", false}, {"message", "expected 'status' or '<kill|stop|cont|restart> ROBOT'"}};
+  }
+  return apply(action, robot, "command");
+}
+
+}  // namespace swarm::orchestrator

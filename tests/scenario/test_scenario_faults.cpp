@@ -1,0 +1,107 @@
+// The fault schedule of <cosimulation><faults>: fixed faults, chaos expanded from the seed, and its errors.
+#include <gtest/gtest.h>
+
+#include "scenario/scenario.hpp"
+
+namespace swarm::scenario {
+namespace {
+
+std::string with_faults(const std::string& faults, const std::string& seed = "5") {
+  return R"(<argos-configuration>
+  <framework><experiment length="60" ticks_per_second="10" random_seed=")" + seed + R"("/></framework>
+  <controllers><spring_damper_line id="sdl"><params/></spring_damper_line></controllers>
+  <arena size="10,10,4" center="0,0,2">
+    <foot-bot id="fb0"><body position="0,0,0" orientation="0,0,0"/><controller config="sdl"/></foot-bot>
+    <foot-bot id="fb1"><body position="1,0,0" orientation="0,0,0"/><controller config="sdl"/></foot-bot>
+    <foot-bot id="fb2"><body position="2,0,0" orientation="0,0,0"/><controller config="sdl"/></foot-bot>
+  </arena>
+  <cosimulation><faults>)" + faults + R"(</faults></cosimulation>
+</argos-configuration>)";
+}
+
+std::string error_of(const std::string& xml) {
+  try {
+    parse_scenario(xml, "faults.argos");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioFaults, FixedFaultsAreSortedByTime) {
+  const Scenario s = parse_scenario(with_faults(R"(<fault time="20" action="restart" robot="fb1"/>
+      <fault time="10" action="kill" robot="fb1"/><fault time="10" action="stop" robot="fb2"/>)"),
+                                    "faults.argos");
+  ASSERT_EQ(s.faults.size(), 3u);
+  EXPECT_EQ(s.faults[0].time, 10);
+  EXPECT_EQ(s.faults[0].action, FaultAction::Kill);  // stable: file order for equal times
+  EXPECT_EQ(s.faults[1].action, FaultAction::Stop);
+  EXPECT_EQ(s.faults[1].robot, "fb2");
+  EXPECT_EQ(s.faults[2].time, 20);
+  EXPECT_EQ(s.faults[2].action, FaultAction::Restart);
+  EXPECT_FALSE(s.faults[2].chaos);
+}
+
+TEST(ScenarioFaults, ChaosIsReproducibleFromTheSeedAndStaysInItsWindow) {
+  const std::string chaos = R"(<chaos action="kill" rate="0.5" start="5" end="45" restart_after="3"/>)";
+  const Scenario a = parse_scenario(with_faults(chaos, "5"), "faults.argos");
+  const Scenario b = parse_scenario(with_faults(chaos, "5"), "faults.argos");
+  const Scenario c = parse_scenario(with_faults(chaos, "6"), "faults.argos");
+  // 0.5 faults/s over 40 s: 20 kills expected; each followed by a restart 3 s later.
+  ASSERT_GT(a.faults.size(), 20u);
+  ASSERT_EQ(a.faults.size(), b.faults.size());
+  int kills = 0, restarts = 0;
+  for (std::size_t i = 0; i < a.faults.size(); ++i) {
+    EXPECT_EQ(a.faults[i].time, b.faults[i].time);
+    EXPECT_EQ(a.faults[i].robot, b.faults[i].robot);
+    EXPECT_TRUE(a.faults[i].chaos);
+    if (i > 0) EXPECT_LE(a.faults[i - 1].time, a.faults[i].time);
+    if (a.faults[i].action == FaultAction::Kill) {
+      ++kills;
+      EXPECT_GE(a.faults[i].time, 5.0);
+      EXPECT_LT(a.faults[i].time, 45.0);
+    } else {
+      ++restarts;
+      EXPECT_EQ(a.faults[i].action, FaultAction::Restart);
+    }
+  }
+  EXPECT_EQ(kills, restarts);
+  EXPECT_GE(kills, 8);   // Poisson(20): far outside 8..35 would mean a broken process
+  EXPECT_LE(kills, 35);
+  bool differs = c.faults.size() != a.faults.size();
+  for (std::size_t i = 0; !differs && i < a.faults.size(); ++i) differs = a.faults[i].time != c.faults[i].time;
+  EXPECT_TRUE(differs);
+}
+
+TEST(ScenarioFaults, ChaosDoesNotMoveTheRobots) {
+  // The fault stream is separate from placement's.
+  const Scenario plain = parse_scenario(with_faults(""), "faults.argos");
+  const Scenario chaotic =
+      parse_scenario(with_faults(R"(<chaos action="stop" rate="1" end="10"/>)"), "faults.argos");
+  ASSERT_EQ(plain.robots.size(), chaotic.robots.size());
+  for (std::size_t i = 0; i < plain.robots.size(); ++i) EXPECT_EQ(plain.robots[i].position, chaotic.robots[i].position);
+}
+
+TEST(ScenarioFaults, ErrorsNameTheElementAndTheAllowedValues) {
+  std::string e = error_of(with_faults(R"(<fault time="10" action="explode" robot="fb1"/>)"));
+  EXPECT_NE(e.find("faults.argos: /argos-configuration/cosimulation/faults/fault@action"), std::string::npos) << e;
+  EXPECT_NE(e.find("kill, stop, cont or restart"), std::string::npos) << e;
+  e = error_of(with_faults(R"(<fault time="10" action="kill" robot="fb9"/>)"));
+  EXPECT_NE(e.find("fault@robot"), std::string::npos) << e;
+  EXPECT_NE(e.find("fb9"), std::string::npos) << e;
+  e = error_of(with_faults(R"(<fault time="nan" action="kill" robot="fb1"/>)"));
+  EXPECT_NE(e.find("fault@time"), std::string::npos) << e;
+  e = error_of(with_faults(R"(<chaos action="restart" rate="1" end="10"/>)"));
+  EXPECT_NE(e.find("chaos@action"), std::string::npos) << e;
+  e = error_of(with_faults(R"(<chaos action="kill" rate="0" end="10"/>)"));
+  EXPECT_NE(e.find("chaos@rate"), std::string::npos) << e;
+  e = error_of(with_faults(R"(<chaos action="kill" rate="1" start="10" end="5"/>)"));
+  EXPECT_NE(e.find("chaos@end"), std::string::npos) << e;
+  e = error_of(with_faults(R"(<fault time="1" action="kill" robot="fb1" extra="1"/>)"));
+  EXPECT_NE(e.find("extra"), std::string::npos) << e;
+  e = error_of(with_faults(R"(<outage time="1"/>)"));
+  EXPECT_NE(e.find("outage"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace swarm::scenario
