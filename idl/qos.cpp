@@ -53,6 +53,12 @@ dds::DataWriterQos command_writer_qos() {
 dds::DataReaderQos command_reader_qos() {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
   reliable_keep_last_one(qos, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  // The topic has no key, so all its writers share one instance: with a depth of 1, a second writer (a
+  // duplicate agent, a rogue participant) could replace the owner's command before the listener takes it.
+  // Every sample is taken and judged by the world, which keeps only the owner's newest.
+  qos.history().depth = kCommandReaderDepth;
+  qos.resource_limits().max_samples = kCommandReaderDepth;
+  qos.resource_limits().max_samples_per_instance = kCommandReaderDepth;
   qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
   qos.liveliness().lease_duration = seconds(kCommandLivelinessLeaseSeconds);
   return qos;

@@ -17,7 +17,11 @@ constexpr double kCommandLivelinessLeaseSeconds = 1.0;
 eprosima::fastdds::dds::DataWriterQos sensors_writer_qos();
 eprosima::fastdds::dds::DataReaderQos sensors_reader_qos();
 
+// Samples the world's command reader holds per robot before its listener takes them (see command_reader_qos).
+constexpr int kCommandReaderDepth = 16;
+
 // Commands, agent -> world: reliable, keep-last 1, transient-local, automatic liveliness with a 1 s lease.
+// The reader keeps the last kCommandReaderDepth, so that other writers on the topic cannot evict the owner's.
 eprosima::fastdds::dds::DataWriterQos command_writer_qos();
 eprosima::fastdds::dds::DataReaderQos command_reader_qos();
 

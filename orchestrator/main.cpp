@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "orchestrator/control.hpp"
+#include "orchestrator/report.hpp"
 #include "orchestrator/run.hpp"
 
 namespace {
@@ -80,6 +81,12 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--startup-timeout", run.startup_timeout, "wall seconds for every agent to connect");
   run_cmd->add_option("--bin-dir", run.bin_dir, "directory of swarm_world and swarm_agent");
   run_cmd->add_flag("--quiet", quiet, "no progress line");
+  run_cmd->add_flag("--report", run.report, "after the run, draw its plots as `swarm report DIR` does");
+
+  std::string report_dir;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "draw a run's plots (trajectories.png, formation_error.png, altitude.png) with /usr/bin/python3");
+  report_cmd->add_option("dir", report_dir, "output directory of a `swarm run`")->required();
 
   // Control of a running `swarm run`, from another shell.
   int run_pid = -1;
@@ -101,6 +108,7 @@ int main(int argc, char** argv) {
   }
   CLI11_PARSE(app, argc, argv);
   const std::optional<pid_t> run_selector = run_pid > 0 ? std::optional<pid_t>(run_pid) : std::nullopt;
+  if (report_cmd->parsed()) return swarm::orchestrator::make_report(report_dir);
   if (status_cmd->parsed()) return control(run_selector, "status", status_json);
   for (const auto& [name, cmd] : actions) {
     if (cmd->parsed()) return control(run_selector, name + " " + robot);

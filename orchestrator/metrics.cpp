@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace swarm::orchestrator {
 
@@ -82,6 +83,71 @@ double mean_angular_speed(const std::vector<Eigen::Vector3d>& before, const std:
     sum += std::remainder(a1 - a0, 2 * M_PI) / dt;
   }
   return sum / static_cast<double>(before.size());
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> close_pairs(const std::vector<Eigen::Vector2d>& points,
+                                                              double distance) {
+  if (!(distance > 0)) throw std::invalid_argument("close_pairs needs a positive distance");
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  // Cells `distance` wide: a close pair lies in the same or an adjacent cell.
+  const auto cell_of = [distance](const Eigen::Vector2d& p) {
+    return std::pair<long long, long long>(static_cast<long long>(std::floor(p.x() / distance)),
+                                           static_cast<long long>(std::floor(p.y() / distance)));
+  };
+  const auto key = [](long long cx, long long cy) {
+    return static_cast<unsigned long long>(cx) * 0x9E3779B97F4A7C15ULL ^ static_cast<unsigned long long>(cy);
+  };
+  std::unordered_map<unsigned long long, std::vector<std::size_t>> grid;
+  std::vector<std::pair<long long, long long>> cells;
+  cells.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    cells.push_back(cell_of(points[i]));
+    grid[key(cells[i].first, cells[i].second)].push_back(i);
+  }
+  const double limit = distance * distance;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (long long dx = -1; dx <= 1; ++dx) {
+      for (long long dy = -1; dy <= 1; ++dy) {
+        const auto found = grid.find(key(cells[i].first + dx, cells[i].second + dy));
+        if (found == grid.end()) continue;
+        for (std::size_t j : found->second) {
+          // Hash collisions can put far cells in one bucket; the distance test below rejects them.
+          if (j <= i) continue;
+          if ((points[j] - points[i]).squaredNorm() < limit) pairs.emplace_back(i, j);
+        }
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+LatticeMetrics lattice_metrics(const std::vector<Eigen::Vector2d>& points, double d0, double link_factor) {
+  if (points.size() < 2) throw std::invalid_argument("lattice metrics need at least two robots");
+  if (!(d0 > 0) || !(link_factor > 0)) throw std::invalid_argument("lattice metrics need d0 > 0 and a link factor > 0");
+  LatticeMetrics m;
+  m.robots = points.size();
+  const auto links = close_pairs(points, link_factor * d0);
+  m.links = links.size();
+  if (links.empty()) {
+    m.mean_link_error = 1;
+    m.max_link_error = 1;
+    return m;
+  }
+  std::vector<std::size_t> degree(points.size(), 0);
+  double sum = 0;
+  for (const auto& [i, j] : links) {
+    const double error = std::abs((points[j] - points[i]).norm() - d0) / d0;
+    sum += error;
+    m.max_link_error = std::max(m.max_link_error, error);
+    ++degree[i];
+    ++degree[j];
+  }
+  m.mean_link_error = sum / static_cast<double>(links.size());
+  const auto well = std::count_if(degree.begin(), degree.end(), [](std::size_t d) { return d >= 2; });
+  m.well_linked_fraction = static_cast<double>(well) / static_cast<double>(points.size());
+  return m;
 }
 
 }  // namespace swarm::orchestrator

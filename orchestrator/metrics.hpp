@@ -3,6 +3,8 @@
 // robots did, not what the controllers believed.
 #include <Eigen/Core>
 
+#include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace swarm::orchestrator {
@@ -33,5 +35,27 @@ CircleMetrics circle_metrics(const std::vector<Eigen::Vector3d>& points, const E
 // `dt` apart, each angle change wrapped to (-pi, pi].
 double mean_angular_speed(const std::vector<Eigen::Vector3d>& before, const std::vector<Eigen::Vector3d>& after,
                           const Eigen::Vector2d& center, double dt);
+
+// A lattice judged by its links: every pair of robots closer than `link_factor` * d0 is a link (1.2 d0 sits
+// between a hexagonal lattice's first neighbours at d0 and its second neighbours at sqrt(3) d0, with room for
+// 20% stretch). A robot with fewer than two links is loose: a lattice interior has six, an edge at least two.
+struct LatticeMetrics {
+  std::size_t robots = 0;
+  std::size_t links = 0;
+  double mean_link_error = 0;       // mean |link - d0| / d0 over links; 1 when there is no link at all
+  double max_link_error = 0;        // max |link - d0| / d0 over links; 1 when there is no link at all
+  double well_linked_fraction = 0;  // fraction of robots with >= 2 links
+};
+
+inline constexpr double kLatticeLinkFactor = 1.2;
+
+// Needs at least two points.
+LatticeMetrics lattice_metrics(const std::vector<Eigen::Vector2d>& points, double d0,
+                               double link_factor = kLatticeLinkFactor);
+
+// Every pair (i, j), i < j, of points closer than `distance` to each other, sorted. A uniform grid of cells
+// `distance` wide keeps it linear in the number of points for spread-out swarms.
+std::vector<std::pair<std::size_t, std::size_t>> close_pairs(const std::vector<Eigen::Vector2d>& points,
+                                                              double distance);
 
 }  // namespace swarm::orchestrator

@@ -22,8 +22,10 @@
 #include "idl/topics.hpp"
 #include "orchestrator/control.hpp"
 #include "orchestrator/process.hpp"
+#include "orchestrator/report.hpp"
 #include "orchestrator/supervisor.hpp"
 #include "orchestrator/summary.hpp"
+#include "orchestrator/timeline.hpp"
 #include "orchestrator/trajectory.hpp"
 #include "robot_agent/control_interface/controller.hpp"
 #include "scenario/scenario.hpp"
@@ -153,6 +155,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   fs::remove(options.out_dir + "/poses.csv", ec);
   fs::remove(options.out_dir + "/world_result.json", ec);
   fs::remove(options.out_dir + "/summary.json", ec);
+  fs::remove(options.out_dir + "/metrics.csv", ec);
 
   const int domain = pick_domain(options);
   const std::string mode = options.mode ? *options.mode : scenario::to_string(scenario.cosim.mode);
@@ -287,7 +290,15 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     std::cerr << "swarm: error: " << e.what() << "\n";
     return 1;
   }
-  nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list);
+  // Formation metrics over time (metrics.csv) and each group's convergence (into summary.json).
+  const Timeline timeline = compute_timeline(formation_specs(scenario), trajectories);
+  try {
+    write_metrics_csv(timeline, options.out_dir + "/metrics.csv");
+  } catch (const std::exception& e) {
+    std::cerr << "swarm: error: " << e.what() << "\n";
+    return 1;
+  }
+  nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list, timeline);
   summary["domain"] = domain;
   summary["faults"]["injected"] = supervisor.injected();
   summary["faults"]["agent_exits"] = supervisor.exits();
@@ -298,8 +309,10 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     std::cerr << "swarm: " << (completed ? "completed" : "stopped") << " " << summary["ticks"] << " ticks in "
               << summary["wall_time"].get<double>() << " s wall; results in " << options.out_dir << "\n";
   }
+  // --report: the plots too, also of an incomplete run; a failed report fails the run's exit code.
+  const bool report_ok = !options.report || make_report(options.out_dir) == 0;
   if (interrupted) return 130;
-  return completed ? 0 : 1;
+  return completed && report_ok ? 0 : 1;
 }
 
 }  // namespace swarm::orchestrator

@@ -1,7 +1,7 @@
 #pragma once
 // `swarm run`: one experiment end to end. Validates everything before any process starts, starts the world
 // and one agent per robot, shows progress, stops everything at the end or on a signal (no orphans, no stale
-// shared memory), and writes summary.json beside the world's poses.csv.
+// shared memory), and writes metrics.csv and summary.json beside the world's poses.csv (docs/output.md).
 #include <atomic>
 #include <optional>
 #include <string>
@@ -18,6 +18,7 @@ struct RunOptions {
   std::string bin_dir;                // where swarm_world and swarm_agent are; default: beside this executable
   bool progress = true;
   double startup_timeout = 60;        // wall s for every agent to connect
+  bool report = false;                // after the run, draw its plots (swarm report, report.hpp)
 };
 
 // Returns the process exit code: 0 completed, 1 the run failed, 2 bad input (nothing was started),

@@ -1,21 +1,12 @@
 #include "orchestrator/summary.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "orchestrator/metrics.hpp"
-#include "robot_agent/control_interface/controller.hpp"
 
 namespace swarm::orchestrator {
 namespace {
-
-// The robots driven by controller definition `controller_id`, in scenario order.
-std::vector<std::string> robots_with(const scenario::Scenario& scenario, const std::string& controller_id) {
-  std::vector<std::string> ids;
-  for (const auto& r : scenario.robots) {
-    if (r.controller == controller_id) ids.push_back(r.id);
-  }
-  return ids;
-}
 
 // Positions of `ids` at logged row `row` (negative counts from the end), alive robots only.
 std::vector<Eigen::Vector3d> positions(const Trajectories& t, const std::vector<std::string>& ids, long row) {
@@ -33,62 +24,116 @@ std::vector<Eigen::Vector3d> positions(const Trajectories& t, const std::vector<
   return out;
 }
 
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+// Convergence over the run (timeline.hpp): when the group entered its band for good, and the band itself.
+void add_convergence(nlohmann::json& entry, const GroupTimeline& group) {
+  const Convergence c = convergence(group);
+  entry["convergence_time"] = optional_number(c.time);
+  entry["convergence_thresholds"] = group.band;
+  if (group.spec.kind == FormationKind::Line) {
+    entry["band_entry_time"] = optional_number(c.band_entry_time);
+    entry["overshoot"] = optional_number(c.overshoot);
+    entry["rebound"] = optional_number(c.rebound);
+  }
+}
+
 }  // namespace
 
 nlohmann::json formation_metrics(const scenario::Scenario& scenario, const Trajectories& trajectories) {
+  return formation_metrics(trajectories, compute_timeline(formation_specs(scenario), trajectories));
+}
+
+nlohmann::json formation_metrics(const Trajectories& trajectories, const Timeline& timeline) {
   nlohmann::json out = nlohmann::json::object();
   if (trajectories.ticks.empty()) return out;
-  for (const auto& def : scenario.controllers) {
-    const agent::ControllerInfo* info = agent::find_controller(def.name);
-    if (info == nullptr) continue;
-    const std::vector<std::string> ids = robots_with(scenario, def.id);
-    const std::map<std::string, double> params = agent::resolve_params(*info, def.params);
-    const std::vector<Eigen::Vector3d> final_positions = positions(trajectories, ids, -1);
+  for (const GroupTimeline& group : timeline.groups) {
+    const FormationSpec& spec = group.spec;
+    const std::vector<Eigen::Vector3d> final_positions = positions(trajectories, spec.robots, -1);
     if (final_positions.size() < 2) continue;
-    if (def.name == "spring_damper_line") {
+    nlohmann::json entry;
+    if (spec.kind == FormationKind::Line) {
       std::vector<Eigen::Vector2d> flat;
       for (const auto& p : final_positions) flat.push_back(p.head<2>());
-      const double d0 = params.at("d0");
-      const LineMetrics m = line_metrics(flat, d0);
-      out[def.id] = {{"formation", "line"},
-                     {"robots", m.robots},
-                     {"d0", d0},
-                     {"rms_distance_to_line", m.rms_distance},
-                     {"mean_spacing", m.mean_spacing},
-                     {"max_spacing_error", m.max_spacing_error}};
-    } else if (def.name == "eye_bot_circle") {
-      const Eigen::Vector2d center(params.count("centre_x") ? params.at("centre_x") : 0.0,
-                                   params.count("centre_y") ? params.at("centre_y") : 0.0);
-      const double altitude = params.at("altitude");
-      const CircleMetrics m = circle_metrics(final_positions, center, altitude);
-      nlohmann::json entry = {{"formation", "circle"},
-                              {"robots", m.robots},
-                              {"target_radius", params.at("radius")},
-                              {"mean_radius", m.mean_radius},
-                              {"radius_spread", m.radius_spread},
-                              {"max_angular_gap_error_deg", m.max_gap_error * 180.0 / M_PI},
-                              {"target_altitude", altitude},
-                              {"mean_altitude", m.mean_altitude},
-                              {"max_altitude_error", m.max_altitude_error}};
+      const LineMetrics m = line_metrics(flat, spec.d0);
+      entry = {{"formation", "line"},
+               {"robots", m.robots},
+               {"d0", spec.d0},
+               {"rms_distance_to_line", m.rms_distance},
+               {"mean_spacing", m.mean_spacing},
+               {"max_spacing_error", m.max_spacing_error}};
+    } else if (spec.kind == FormationKind::Circle) {
+      const CircleMetrics m = circle_metrics(final_positions, spec.center, spec.altitude.value_or(0.0));
+      entry = {{"formation", "circle"},
+               {"robots", m.robots},
+               {"target_radius", spec.radius},
+               {"mean_radius", m.mean_radius},
+               {"radius_spread", m.radius_spread},
+               {"max_angular_gap_error_deg", m.max_gap_error * 180.0 / M_PI}};
+      if (spec.altitude) {
+        entry["target_altitude"] = *spec.altitude;
+        entry["mean_altitude"] = m.mean_altitude;
+        entry["max_altitude_error"] = m.max_altitude_error;
+      }
       // Orbit speed over the last simulated second (or what the log has).
       const std::size_t rows = trajectories.ticks.size();
       std::size_t back = 1;
       while (back + 1 < rows && trajectories.times[rows - 1] - trajectories.times[rows - 1 - back] < 1.0) ++back;
       if (rows > back) {
-        const auto before = positions(trajectories, ids, -1 - static_cast<long>(back));
+        const auto before = positions(trajectories, spec.robots, -1 - static_cast<long>(back));
         const double dt = trajectories.times[rows - 1] - trajectories.times[rows - 1 - back];
         if (before.size() == final_positions.size() && dt > 0) {
-          entry["angular_speed"] = mean_angular_speed(before, final_positions, center, dt);
+          entry["angular_speed"] = mean_angular_speed(before, final_positions, spec.center, dt);
         }
       }
-      out[def.id] = entry;
+    } else {
+      std::vector<Eigen::Vector2d> flat;
+      for (const auto& p : final_positions) flat.push_back(p.head<2>());
+      const LatticeMetrics m = lattice_metrics(flat, spec.d0);
+      entry = {{"formation", "lattice"},
+               {"robots", m.robots},
+               {"d0", spec.d0},
+               {"link_factor", kLatticeLinkFactor},
+               {"links", m.links},
+               {"mean_link_error", m.mean_link_error},
+               {"max_link_error", m.max_link_error},
+               {"well_linked_fraction", m.well_linked_fraction}};
     }
+    entry["controller"] = spec.controller;
+    add_convergence(entry, group);
+    out[spec.group] = entry;
   }
+  return out;
+}
+
+nlohmann::json arena_json(const scenario::Scenario& scenario) {
+  const auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const auto& box : scenario.arena.boxes) {
+    boxes.push_back({{"id", box.id}, {"position", vec(box.position)}, {"size", vec(box.size)}, {"yaw", box.yaw}});
+  }
+  return {{"size", vec(scenario.arena.size)}, {"center", vec(scenario.arena.center)}, {"boxes", boxes}};
+}
+
+nlohmann::json contacts_json(const Timeline& timeline) {
+  nlohmann::json out = {{"distance", timeline.options.contact_distance},
+                        {"release_margin", timeline.options.contact_release}};
+  out["collisions"] = timeline.contacts ? timeline.contacts->total_collisions : 0;
+  out["max_simultaneous"] = timeline.contacts ? timeline.contacts->max_simultaneous : 0;
   return out;
 }
 
 nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::json& world_result,
                             const Trajectories& trajectories, const nlohmann::json& processes) {
+  return make_summary(scenario, world_result, trajectories, processes,
+                      compute_timeline(formation_specs(scenario), trajectories));
+}
+
+nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::json& world_result,
+                            const Trajectories& trajectories, const nlohmann::json& processes,
+                            const Timeline& timeline) {
   nlohmann::json s;
   s["scenario"] = scenario.file;
   s["seed"] = scenario.experiment.random_seed;
@@ -99,10 +144,12 @@ nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::
   s["wall_time"] = world_result.value("wall_time", 0.0);
   s["real_time_factor"] = world_result.value("real_time_factor", 0.0);
   s["robots"] = world_result.value("robots", nlohmann::json::array());
-  s["formation"] = formation_metrics(scenario, trajectories);
+  s["formation"] = formation_metrics(trajectories, timeline);
   s["messages"] = {{"missed_commands", world_result.value("missed_commands", 0)},
                    {"range_and_bearing", world_result.value("range_and_bearing", nlohmann::json::object())}};
   s["robot_collisions"] = world_result.value("robot_collisions", 0);
+  s["foot_bot_contacts"] = contacts_json(timeline);
+  s["arena"] = arena_json(scenario);
   s["profile_ms_per_tick"] = world_result.value("profile_ms_per_tick", nlohmann::json::object());
   s["faults"] = {{"injected", nlohmann::json::array()},
                  {"observed", world_result.value("events", nlohmann::json::array())}};

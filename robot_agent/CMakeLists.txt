@@ -4,7 +4,15 @@ add_library(swarm_controllers STATIC
   controllers/registry.cpp
   controllers/spring_damper.cpp
   controllers/line_formation.cpp
-  controllers/eye_bot_circle.cpp)
+  controllers/eye_bot_circle.cpp
+  controllers/neighbours.cpp
+  controllers/steering.cpp
+  controllers/lattice.cpp
+  controllers/circle_formation.cpp
+  controllers/leader_following.cpp
+  controllers/aggregation.cpp
+  controllers/dispersion.cpp
+  controllers/flocking.cpp)
 target_include_directories(swarm_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_controllers PUBLIC Eigen3::Eigen PRIVATE swarm_warnings)
 

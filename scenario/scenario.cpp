@@ -225,6 +225,7 @@ class Loader {
     check_controller_references();
     place_robots();
     resolve_faults();
+    resolve_network();
     return std::move(scenario_);
   }
 
@@ -598,8 +599,9 @@ class Loader {
   // <cosimulation><time mode=".." tick_deadline=".." liveliness_timeout=".."/><output log_every=".."/>
   void read_cosimulation(const XMLElement& cosim) {
     reader_.allow_attributes(cosim, {});
-    reader_.allow_children(cosim, {"time", "output", "faults"});
+    reader_.allow_children(cosim, {"time", "output", "faults", "network"});
     if (const XMLElement* faults = reader_.optional_child(cosim, "faults")) faults_ = faults;
+    if (const XMLElement* network = reader_.optional_child(cosim, "network")) network_ = network;
     CosimDef& def = scenario_.cosim;
     if (const XMLElement* time = reader_.optional_child(cosim, "time")) {
       reader_.allow_attributes(*time, {"mode", "tick_deadline", "liveliness_timeout"});
@@ -617,6 +619,39 @@ class Loader {
       reader_.allow_no_children(*output);
       def.log_every =
           static_cast<int>(reader_.integer(*output, "log_every", kLogEvery, static_cast<std::uint64_t>(def.log_every)));
+    }
+  }
+
+  // <network>: <link> entries applied in file order to the robots they name ("*" = all).
+  void resolve_network() {
+    if (network_ == nullptr) return;
+    reader_.allow_attributes(*network_, {});
+    reader_.allow_children(*network_, {"link"});
+    static const RealRange kDelay{0, 10};
+    static const RealRange kBandwidth{0, 1e9};
+    for (const XMLElement* e = network_->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+      reader_.allow_attributes(*e, {"robot", "direction", "latency", "jitter", "loss", "bandwidth", "reorder"});
+      reader_.allow_no_children(*e);
+      const std::string robot = reader_.required_text(*e, "robot", "a robot id or *");
+      const char* direction_text = e->Attribute("direction");
+      const std::string direction = direction_text != nullptr ? direction_text : "both";
+      if (direction != "sensors" && direction != "commands" && direction != "both") {
+        reader_.fail_attribute(*e, "direction", "unknown direction " + quoted(direction), "sensors, commands or both");
+      }
+      if (robot != "*" && scenario_.find_robot(robot) == nullptr) {
+        reader_.fail_attribute(*e, "robot", "no robot " + quoted(robot), "the id of a robot in <arena>, or *");
+      }
+      LinkImpairmentDef link;
+      link.latency = reader_.real(*e, "latency", kDelay, 0.0);
+      link.jitter = reader_.real(*e, "jitter", kDelay, 0.0);
+      link.loss = reader_.real(*e, "loss", kUnitInterval, 0.0);
+      link.bandwidth = reader_.real(*e, "bandwidth", kBandwidth, 0.0);
+      link.reorder = reader_.real(*e, "reorder", kUnitInterval, 0.0);
+      for (RobotDef& r : scenario_.robots) {
+        if (robot != "*" && r.id != robot) continue;
+        if (direction != "commands") r.sensors_link = link;
+        if (direction != "sensors") r.commands_link = link;
+      }
     }
   }
 
@@ -816,7 +851,8 @@ class Loader {
   const Reader& reader_;
   const LoadOptions& options_;
   Scenario scenario_;
-  const XMLElement* faults_ = nullptr;  // read after the robots are placed
+  const XMLElement* faults_ = nullptr;   // read after the robots are placed
+  const XMLElement* network_ = nullptr;  // likewise
   std::vector<ArenaEntry> entries_;  // robots and distributes, in file order
   std::vector<IdClaim> id_claims_;   // every entity id, in file order
 };

@@ -46,6 +46,19 @@ struct ControllerDef {
   std::vector<std::string> actuators;
 };
 
+// Impairment of one direction of one robot's link between its agent and the world (see
+// world/server/impairment.hpp). <cosimulation><network><link robot="*|ID" direction="sensors|commands|both"
+// latency="0.05" jitter="0.01" loss="0.2" bandwidth="0" reorder="0"/></network>; entries apply in file order,
+// robot="*" to every robot, so a later per-robot entry overrides a global one.
+struct LinkImpairmentDef {
+  double latency = 0;    // s, [0, 10]
+  double jitter = 0;     // s, [0, 10]
+  double loss = 0;       // [0, 1]
+  double bandwidth = 0;  // bytes/s, 0 = unlimited, [0, 1e9]
+  double reorder = 0;    // [0, 1]
+  bool active() const { return latency > 0 || jitter > 0 || loss > 0 || bandwidth > 0 || reorder > 0; }
+};
+
 // One robot entity, after `distribute` has been resolved.
 struct RobotDef {
   std::string id;                 // unique, [A-Za-z0-9_]{1,15} (it is a DDS topic segment and a CSV field)
@@ -54,6 +67,8 @@ struct RobotDef {
   double yaw = 0.0;               // rad (the file gives degrees, ARGoS's "yaw,pitch,roll" orientation)
   std::string controller;         // a ControllerDef id
   double rab_range = 3.0;         // m, range of this robot's range-and-bearing emitter, (0, 100]
+  LinkImpairmentDef sensors_link;   // world -> agent
+  LinkImpairmentDef commands_link;  // agent -> world
 };
 
 // A static box (walls are boxes, as in ARGoS). Footprint centred on `position`, `size` = (x, y, z) extents.

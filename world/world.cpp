@@ -2,7 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
+#include <string>
+#include <thread>
 
 namespace swarm::world {
 namespace {
@@ -34,13 +38,90 @@ RabMediumParams rab_params(const scenario::RabMediumDef& def) {
 
 WorldParams default_world_params() { return WorldParams{}; }
 
+// threads - 1 worker threads that wait for work. parallel_for splits [0, count) into `threads` contiguous
+// parts, runs the first on the calling thread and the others on the workers, and returns when all are done.
+// The split never changes the results: the stages hand it per-robot work only.
+class World::WorkerPool {
+ public:
+  explicit WorkerPool(int threads) {
+    for (int w = 1; w < threads; ++w) workers_.emplace_back([this, w] { work(w); });
+  }
+
+  ~WorkerPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    start_.notify_all();
+    for (std::thread& worker : workers_) worker.join();
+  }
+
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      body_ = &body;
+      count_ = count;
+      pending_ = workers_.size();
+      ++round_;
+    }
+    start_.notify_all();
+    run_part(0, body, count);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return pending_ == 0; });
+    body_ = nullptr;
+  }
+
+ private:
+  std::size_t parts() const { return workers_.size() + 1; }
+
+  void run_part(std::size_t part, const std::function<void(std::size_t, std::size_t)>& body, std::size_t count) {
+    const std::size_t begin = count * part / parts();
+    const std::size_t end = count * (part + 1) / parts();
+    if (begin < end) body(begin, end);
+  }
+
+  void work(int part) {
+    std::uint64_t seen = 0;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      start_.wait(lock, [&] { return stop_ || round_ != seen; });
+      if (stop_) return;
+      seen = round_;
+      const auto* body = body_;
+      const std::size_t count = count_;
+      lock.unlock();
+      run_part(static_cast<std::size_t>(part), *body, count);
+      lock.lock();
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable start_, done_;
+  const std::function<void(std::size_t, std::size_t)>* body_ = nullptr;
+  std::size_t count_ = 0;
+  std::size_t pending_ = 0;
+  std::uint64_t round_ = 0;
+  bool stop_ = false;
+};
+
 World::World(const scenario::Scenario& scenario, const WorldParams& params)
     : scenario_(scenario),
       params_(params),
       tick_period_(1.0 / scenario.experiment.ticks_per_second),
       ground_(params.ground, params.drive, scenario.arena.boxes),
-      obstacles_(std::max(0.5, params.proximity.range + params.proximity.body_radius)),
+      proximity_ring_(make_proximity_ring(params.proximity)),
+      obstacles_(std::max(1.0, params.proximity.range + params.proximity.body_radius)),
       rab_(rab_params(scenario.rab), mix_seed(scenario.experiment.random_seed, 1)) {
+  if (params.threads < 1 || params.threads > 256) {
+    throw std::invalid_argument("WorldParams::threads = " + std::to_string(params.threads) +
+                                ": allowed 1 to 256");
+  }
+  if (params.threads > 1) pool_ = std::make_unique<WorkerPool>(params.threads);
   robots_.reserve(scenario_.robots.size());
   for (const auto& def : scenario_.robots) {
     RobotSlot slot;
@@ -198,21 +279,32 @@ void World::sense() {
   }
   obstacles_.build_index();
 
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    const RobotPose p = pose(i);
-    if (robots_[i].kind == scenario::RobotKind::FootBot) {
-      FootBotSenses& senses = foot_bot_senses_[i];
-      senses.pose = p;
-      senses.proximity = sense_proximity(params_.proximity, obstacles_, Eigen::Vector2d(p.x, p.y), p.yaw,
-                                         static_cast<std::int32_t>(i));
-      senses.ground.fill(1.0);  // uniform white floor: floor colours and markers are not modelled yet
-    } else {
-      EyeBotSenses& senses = eye_bot_senses_[i];
-      const AirframeState& air = airframes_[robots_[i].engine_index];
-      senses.pose = p;
-      senses.altitude = air.position.z();
-      senses.flight_state = air.flight_state;
+  // Each robot's readings are its own (the obstacle set is only read): robots may be sensed in parallel.
+  parallel_for(robots_.size(), [this](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const RobotPose p = pose(i);
+      if (robots_[i].kind == scenario::RobotKind::FootBot) {
+        FootBotSenses& senses = foot_bot_senses_[i];
+        senses.pose = p;
+        senses.proximity = sense_proximity(proximity_ring_, obstacles_, Eigen::Vector2d(p.x, p.y), p.yaw,
+                                           static_cast<std::int32_t>(i));
+        senses.ground.fill(1.0);  // uniform white floor: floor colours and markers are not modelled yet
+      } else {
+        EyeBotSenses& senses = eye_bot_senses_[i];
+        const AirframeState& air = airframes_[robots_[i].engine_index];
+        senses.pose = p;
+        senses.altitude = air.position.z();
+        senses.flight_state = air.flight_state;
+      }
     }
+  });
+}
+
+void World::parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) {
+  if (pool_) {
+    pool_->parallel_for(count, body);
+  } else if (count > 0) {
+    body(0, count);
   }
 }
 
@@ -233,7 +325,14 @@ void World::deliver_media() {
     device.emitting = robots_[i].alive && tick_ > 0;
     device.payload = robots_[i].rab_data;
   }
-  rab_.deliver(rab_devices_, obstacles_, rab_inbox_);
+  if (pool_) {
+    rab_.deliver(rab_devices_, obstacles_, rab_inbox_,
+                 [this](std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) {
+                   pool_->parallel_for(count, body);
+                 });
+  } else {
+    rab_.deliver(rab_devices_, obstacles_, rab_inbox_);
+  }
 }
 
 }  // namespace swarm::world

@@ -10,6 +10,7 @@
 // [k, k+1], so they first show in the readings of tick k+1.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -72,6 +73,10 @@ struct WorldParams {
   double foot_bot_height = 0.146;   // m, body height (occludes range-and-bearing below it)
   double foot_bot_rab_height = 0.1; // m, height of the foot-bot's range-and-bearing ring
   double eye_bot_height = 0.2;      // m, vertical extent of an eye-bot's body around its centre
+  // Threads for the sensing and media stages, [1, 256]: the calling thread plus threads - 1 workers. The
+  // results do not depend on it, bit for bit (each robot's readings and inbox are its own, counters are
+  // integers). Physics stays on the calling thread: Box2D 2.4 steps one world on one thread.
+  int threads = 1;
 };
 
 WorldParams default_world_params();
@@ -114,6 +119,8 @@ class World {
   std::uint64_t robot_collisions() const { return robot_collisions_; }
 
  private:
+  class WorkerPool;  // world.cpp
+
   struct RobotSlot {
     scenario::RobotKind kind;
     int engine_index = -1;   // index in GroundPhysics (foot-bots) or airframes_ (eye-bots)
@@ -128,6 +135,8 @@ class World {
   void step_physics();
   void sense();
   void deliver_media();
+  // body(begin, end) over [0, count), split between the pool's threads (or all here without a pool).
+  void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body);
 
   scenario::Scenario scenario_;
   WorldParams params_;
@@ -136,6 +145,7 @@ class World {
   std::vector<RobotSlot> robots_;
   GroundPhysics ground_;
   std::vector<AirframeState> airframes_;
+  ProximityRing proximity_ring_;
   ObstacleSet obstacles_;
   RabMedium rab_;
   std::vector<RabDevice> rab_devices_;
@@ -144,6 +154,7 @@ class World {
   std::vector<EyeBotSenses> eye_bot_senses_;
   StepProfile profile_;
   std::uint64_t robot_collisions_ = 0;
+  std::unique_ptr<WorkerPool> pool_;  // null for one thread
 };
 
 }  // namespace swarm::world

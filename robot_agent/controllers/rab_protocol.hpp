@@ -9,7 +9,15 @@
 //   byte 4  upper  index of the linked neighbour above, 0xFF if none
 //   bytes 5-8      the bending vector (midpoint of lower and upper - own position), world frame, x then y,
 //                  int16 little-endian in mm (+-32.7 m); 0 unless both links exist
-//   remaining bytes 0, reserved
+//   byte 9        0 (reserved by the chain layout above)
+//   the other foot-bot controllers (spring_damper_lattice, spring_damper_circle, spring_damper_leader,
+//   aggregation, dispersion, flocking) send the motion layout instead, marked by the top bit of byte 9:
+//   bytes 3-4 heading  the sender's yaw, world frame, int16 little-endian in units of pi/32768 rad
+//   bytes 5-6 vx       the sender's commanded velocity, world frame, int16 little-endian in mm/s (+-32.7 m/s)
+//   bytes 7-8 vy
+//   byte 9    0x80 | count   count (0..127) is the controller's own small number (its link count, say), see
+//                            each controller's header
+//   A chain payload has byte 9 = 0, so the two layouts never read as each other.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -81,6 +89,42 @@ inline ChainView decode_chain(const RabPayload& payload) {
   chain.bend_x = detail::get_mm(payload, 5);
   chain.bend_y = detail::get_mm(payload, 7);
   return chain;
+}
+
+// The motion layout (bytes 3-9), for controllers that tell their heading and velocity.
+constexpr std::uint8_t kMotionMark = 0x80;
+constexpr int kMaxMotionCount = 0x7F;
+
+struct MotionState {
+  double heading = 0;  // rad, world frame
+  double vx = 0;       // m/s, world frame
+  double vy = 0;
+  int count = 0;       // 0..127, controller-specific
+};
+
+inline void encode_motion(RabPayload& payload, const MotionState& motion) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double wrapped = std::atan2(std::sin(motion.heading), std::cos(motion.heading));
+  const double units = std::clamp(std::round(wrapped / kPi * 32768.0), -32768.0, 32767.0);
+  const auto raw = static_cast<std::uint16_t>(static_cast<std::int16_t>(units));
+  payload[3] = static_cast<std::uint8_t>(raw & 0xFF);
+  payload[4] = static_cast<std::uint8_t>(raw >> 8);
+  detail::put_mm(payload, 5, motion.vx);  // m/s in mm/s: the same scaling as metres in mm
+  detail::put_mm(payload, 7, motion.vy);
+  payload[9] = static_cast<std::uint8_t>(kMotionMark | std::clamp(motion.count, 0, kMaxMotionCount));
+}
+
+// Nothing for a payload without the motion mark (a chain payload, or none at all).
+inline std::optional<MotionState> decode_motion(const RabPayload& payload) {
+  constexpr double kPi = 3.14159265358979323846;
+  if (!(payload[9] & kMotionMark)) return std::nullopt;
+  MotionState motion;
+  const auto raw = static_cast<std::uint16_t>(payload[3] | (payload[4] << 8));
+  motion.heading = static_cast<std::int16_t>(raw) / 32768.0 * kPi;
+  motion.vx = detail::get_mm(payload, 5);
+  motion.vy = detail::get_mm(payload, 7);
+  motion.count = payload[9] & kMaxMotionCount;
+  return motion;
 }
 
 // The index a robot announces: the trailing decimal digits of its id ("fb2" -> 2, "eb10" -> 10).

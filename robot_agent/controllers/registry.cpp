@@ -5,7 +5,13 @@
 #include <string_view>
 
 #include "robot_agent/control_interface/controller.hpp"
+#include "robot_agent/controllers/aggregation.hpp"
+#include "robot_agent/controllers/circle_formation.hpp"
+#include "robot_agent/controllers/dispersion.hpp"
 #include "robot_agent/controllers/eye_bot_circle.hpp"
+#include "robot_agent/controllers/flocking.hpp"
+#include "robot_agent/controllers/lattice.hpp"
+#include "robot_agent/controllers/leader_following.hpp"
 #include "robot_agent/controllers/line_formation.hpp"
 
 namespace swarm::agent {
@@ -14,6 +20,23 @@ namespace {
 
 constexpr const char* kLine = "spring_damper_line";
 constexpr const char* kCircle = "eye_bot_circle";
+
+using FootBotMaker = std::unique_ptr<FootBotController> (*)(const std::map<std::string, double>&,
+                                                            const ControllerContext&);
+
+// A foot-bot controller whose factory resolves its parameters against its own registry entry.
+ControllerInfo foot_bot(const char* name, std::string description, std::vector<ParamInfo> params,
+                        FootBotMaker make) {
+  ControllerInfo info;
+  info.name = name;
+  info.kind = Kind::FootBot;
+  info.description = std::move(description);
+  info.params = std::move(params);
+  info.make_foot_bot = [name = std::string(name), make](const Params& given, const ControllerContext& context) {
+    return make(resolve_params(*find_controller(name), given), context);
+  };
+  return info;
+}
 
 std::string trim(std::string_view text) {
   const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
@@ -64,6 +87,37 @@ std::vector<ControllerInfo> build_registry() {
     return make_eye_bot_circle(resolve_params(*find_controller(kCircle), params), context);
   };
   registry.push_back(std::move(circle));
+
+  registry.push_back(foot_bot(
+      "spring_damper_lattice",
+      "foot-bots form a triangular (hexagonal) lattice with spacing d0: the thesis' nearest-neighbour mesh, links "
+      "to every foot-bot within sensing_range (d0 < SR < d0 sqrt 3, eqs. 13-19), with an aggregation pull for "
+      "robots with few links",
+      lattice_param_infos(), make_lattice));
+  registry.push_back(foot_bot(
+      "spring_damper_circle",
+      "foot-bots spread evenly on a circle about a centre: a radial spring to the circle and spring-dampers to the "
+      "two angular neighbours, rest length the chord 2 R sin(pi / N), N given or estimated from the gaps",
+      circle_formation_param_infos(), make_circle_formation));
+  registry.push_back(foot_bot(
+      "spring_damper_leader",
+      "leader following (the mesh method's second case): the leader (index leader_id) drives a straight path, "
+      "the followers link to their nearest and second-nearest foot-bots with spring-dampers and follow",
+      leader_following_param_infos(), make_leader_following));
+  registry.push_back(foot_bot(
+      "aggregation",
+      "foot-bots gather into one cluster: each moves toward the centroid of the foot-bots it hears and stops "
+      "close to it or when blocked by its neighbours (proximity)",
+      aggregation_param_infos(), make_aggregation));
+  registry.push_back(foot_bot(
+      "dispersion",
+      "foot-bots spread out: each moves away from the foot-bots it hears within `distance` and stops when none is",
+      dispersion_param_infos(), make_dispersion));
+  registry.push_back(foot_bot(
+      "flocking",
+      "Reynolds flocking: alignment with the headings the flockmates broadcast, cohesion, separation, an "
+      "optional common goal direction, at a cruise speed",
+      flocking_param_infos(), make_flocking));
 
   return registry;
 }

@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -115,6 +118,7 @@ EyeBotReadings to_readings(const msg::EyeBotSensors& in) {
 
 msg::FootBotCommand to_command(const std::string& robot, std::uint32_t tick, const FootBotActions& actions) {
   msg::FootBotCommand out;
+  out.agent_pid(static_cast<std::uint32_t>(::getpid()));
   out.robot(robot);
   out.tick(tick);
   out.left_wheel_speed(actions.left_wheel_speed);
@@ -126,6 +130,7 @@ msg::FootBotCommand to_command(const std::string& robot, std::uint32_t tick, con
 
 msg::EyeBotCommand to_command(const std::string& robot, std::uint32_t tick, const EyeBotActions& actions) {
   msg::EyeBotCommand out;
+  out.agent_pid(static_cast<std::uint32_t>(::getpid()));
   out.robot(robot);
   out.tick(tick);
   out.mode(to_wire(actions.mode));
@@ -140,6 +145,49 @@ msg::EyeBotCommand to_command(const std::string& robot, std::uint32_t tick, cons
   return out;
 }
 
+// One agent per robot (docs/wire.md): every readings sample names the agent whose commands the world applies.
+// Another agent named there may still be a dead one whose writer's liveliness lease has not run out (this agent
+// was just restarted after a kill); so this one keeps answering until it sees that owner answer a newer tick.
+// Then the owner is alive, and this agent is the duplicate.
+class OwnerWatch {
+ public:
+  using Participant = std::array<std::uint8_t, 12>;
+  explicit OwnerWatch(const Participant& self) : self_(self) {}
+
+  // The pid of the live owner once this agent has lost the robot to it.
+  std::optional<std::uint32_t> lost_to(const msg::AgentOwner& owner) {
+    const bool nobody = std::all_of(owner.participant().begin(), owner.participant().end(),
+                                    [](std::uint8_t b) { return b == 0; });
+    if (nobody || owner.participant() == self_) {
+      foreign_.reset();
+      return std::nullopt;
+    }
+    if (!foreign_ || foreign_->participant != owner.participant()) {
+      foreign_ = Foreign{owner.participant(), owner.tick()};
+      return std::nullopt;
+    }
+    if (owner.tick() != foreign_->tick) return owner.pid();
+    return std::nullopt;
+  }
+  // Another agent is named as the owner, not yet seen to be alive.
+  bool contested() const { return foreign_.has_value(); }
+
+ private:
+  struct Foreign {
+    Participant participant;
+    std::uint32_t tick;  // the owner's newest answered tick when it was first seen
+  };
+  Participant self_;
+  std::optional<Foreign> foreign_;
+};
+
+OwnerWatch::Participant guid_prefix(const wire::Participant& participant) {
+  OwnerWatch::Participant out{};
+  const auto& prefix = participant.raw()->guid().guidPrefix.value;
+  std::copy(std::begin(prefix), std::end(prefix), out.begin());
+  return out;
+}
+
 // The control loop, the same for both kinds: wait for readings, step the controller, answer with the tick.
 template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandType, class Controller>
 int control_loop(const AgentOptions& options, Controller& controller, const std::atomic<bool>& stop) {
@@ -151,6 +199,7 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
                                                 wire::sensors_reader_qos(),
                                                 [&mailbox](const SensorsMsg& sample) { mailbox.put(sample); });
   spdlog::info("{}: controller '{}' ready", options.robot_id, options.controller);
+  OwnerWatch owner(guid_prefix(participant));
 
   std::optional<std::uint32_t> last_tick;
   double last_time = -1;
@@ -172,6 +221,15 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
     if (world_lost) {
       world_lost = false;
       spdlog::info("{}: readings again at tick {}", options.robot_id, sample->tick());
+    }
+    const bool was_contested = owner.contested();
+    if (const auto winner = owner.lost_to(sample->owner())) {
+      spdlog::error("another agent owns {} (pid {}); exiting", options.robot_id, *winner);
+      return kExitAnotherAgentOwnsRobot;
+    }
+    if (owner.contested() && !was_contested) {
+      spdlog::info("{}: the world takes commands from agent pid {}; answering until it is seen alive",
+                   options.robot_id, sample->owner().pid());
     }
     if (last_tick && sample->tick() == *last_tick) continue;  // already answered
     if (last_tick && sample->time() < last_time) {

@@ -21,10 +21,14 @@ struct AgentOptions {
   double world_timeout = 2.0;    // wall s of silence after which the agent reports the world lost
 };
 
+// Exit code of an agent that found another, live agent driving its robot (docs/wire.md, "One agent per robot").
+constexpr int kExitAnotherAgentOwnsRobot = 4;
+
 // Seed of a robot's controller, from the scenario seed and the robot id (FNV-1a + splitmix64).
 std::uint64_t robot_seed(std::uint64_t scenario_seed, const std::string& robot_id);
 
-// Runs until `stop`. Returns a process exit code. Throws ParameterError for bad controller parameters.
+// Runs until `stop`. Returns a process exit code: 0 when stopped, kExitAnotherAgentOwnsRobot. Throws
+// ParameterError for bad controller parameters.
 int run_agent(const AgentOptions& options, const std::atomic<bool>& stop);
 
 }  // namespace swarm::agent

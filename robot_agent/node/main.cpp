@@ -29,6 +29,8 @@ void list_controllers() {
 
 int main(int argc, char** argv) {
   CLI::App app{"swarm_agent: runs one robot's controller against its DDS sensor and command topics"};
+  app.footer("Exit codes: 0 stopped by SIGTERM/SIGINT; 2 bad input; 4 another agent owns the robot (one agent per "
+             "robot: the world applies the commands of the first one, and the others exit).");
   swarm::agent::AgentOptions options;
   options.domain = swarm::wire::default_domain();
   std::vector<std::string> params;

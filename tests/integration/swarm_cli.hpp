@@ -26,6 +26,10 @@ namespace swarm::testing {
 
 namespace msg = swarm_msgs::msg;
 
+// A DDS domain for one test of this process: spread by pid so that test runs on one machine at the same time
+// (several build trees, several developers) do not hear each other's worlds.
+inline int test_domain(int offset) { return 20 + (static_cast<int>(::getpid()) * 7 + offset) % 150; }
+
 inline std::string bin(const std::string& name) { return std::string(SWARM_BIN_DIR) + "/" + name; }
 inline std::string source(const std::string& path) { return std::string(SWARM_SOURCE_DIR) + "/" + path; }
 

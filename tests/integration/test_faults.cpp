@@ -40,7 +40,7 @@ const orchestrator::PoseRow& row_at(const orchestrator::Trajectories& t, const s
 TEST(Faults, KilledAgentsAreMarkedDeadTheSwarmHoldsAndARestartedAgentRejoins) {
   const std::string out = fresh_dir("faults");
   const auto shm_before = shm_files();
-  const int domain = 205;
+  const int domain = test_domain(5);
   StatusProbe probe(domain);
   SwarmCli cli({"run", thesis_with_faults(out), "--out", out, "--duration", "42", "--mode", "realtime", "--domain",
                 std::to_string(domain), "--quiet"},

@@ -16,7 +16,7 @@ bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
 TEST(ThesisRun, FootBotsFormALineAndEyeBotsOrbitOnACircle) {
   const std::string out = fresh_dir("thesis");
   const auto shm_before = shm_files();
-  const int domain = 201;
+  const int domain = test_domain(1);
   StatusProbe probe(domain);
   SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--domain", std::to_string(domain)},
                out + "/swarm.log");
@@ -83,7 +83,7 @@ TEST(ThesisRun, LockstepRerunsAreByteIdenticalAndTheSeedMatters) {
   const std::string scenario = source("experiments/thesis.argos");
   for (const auto& [dir, seed] : {std::pair{a, "7"}, std::pair{b, "7"}, std::pair{c, "8"}}) {
     const CliResult r = run_swarm({"run", scenario, "--out", dir, "--duration", "20", "--seed", seed, "--quiet",
-                                   "--domain", "202"},
+                                   "--domain", std::to_string(test_domain(2))},
                                   dir + "/swarm.log");
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
@@ -96,7 +96,7 @@ TEST(ThesisRun, LockstepRerunsAreByteIdenticalAndTheSeedMatters) {
 TEST(ThesisRun, CtrlCStopsEverythingAndLeavesNothingBehind) {
   const std::string out = fresh_dir("sigint");
   const auto shm_before = shm_files();
-  const int domain = 203;
+  const int domain = test_domain(3);
   StatusProbe probe(domain);
   SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", "100000", "--domain",
                 std::to_string(domain), "--quiet"},
@@ -119,7 +119,7 @@ TEST(ThesisRun, CtrlCStopsEverythingAndLeavesNothingBehind) {
 TEST(ThesisRun, KilledOrchestratorTakesItsChildrenAlong) {
   const std::string out = fresh_dir("sigkill");
   const auto shm_before = shm_files();
-  const int domain = 204;
+  const int domain = test_domain(4);
   StatusProbe probe(domain);
   SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", "100000", "--domain",
                 std::to_string(domain), "--quiet"},

@@ -72,5 +72,62 @@ TEST(AngularSpeed, WrapsAcrossPi) {
   EXPECT_NEAR(mean_angular_speed({at(10), at(100)}, {at(0), at(90)}, {0, 0}, 2.0), -5 * M_PI / 180, 1e-12);
 }
 
+TEST(LatticeMetrics, EquilateralTriangleAndALooseRobot) {
+  // Triangle of side 1 (three links, each robot with two), plus a robot 5 m away with none.
+  std::vector<Eigen::Vector2d> points = {{0, 0}, {1, 0}, {0.5, std::sqrt(3.0) / 2}, {5, 5}};
+  const LatticeMetrics m = lattice_metrics(points, 1.0);
+  EXPECT_EQ(m.robots, 4u);
+  EXPECT_EQ(m.links, 3u);
+  EXPECT_NEAR(m.mean_link_error, 0.0, 1e-12);
+  EXPECT_NEAR(m.max_link_error, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(m.well_linked_fraction, 0.75);
+}
+
+TEST(LatticeMetrics, LinkErrorsAndTheLinkCutoff) {
+  // A row at 1.1 and 0.9 spacing: links of error 0.1 and 0.1; the pair 2.0 apart is no link (> 1.2 d0).
+  // A third gap of 1.25 is beyond 1.2 d0 too, so the last robot is loose.
+  std::vector<Eigen::Vector2d> points = {{0, 0}, {1.1, 0}, {2.0, 0}, {3.25, 0}};
+  const LatticeMetrics m = lattice_metrics(points, 1.0);
+  EXPECT_EQ(m.links, 2u);
+  EXPECT_NEAR(m.mean_link_error, 0.1, 1e-12);
+  EXPECT_NEAR(m.max_link_error, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(m.well_linked_fraction, 0.25);  // only the robot at 1.1 has two links
+  // d0 = 2: links below 2.4 m; every neighbour pair and (0, 2.0) qualify.
+  const LatticeMetrics wide = lattice_metrics(points, 2.0);
+  EXPECT_EQ(wide.links, 5u);  // (0,1) 1.1, (0,2) 2.0, (1,2) 0.9, (1,3) 2.15, (2,3) 1.25
+}
+
+TEST(LatticeMetrics, NoLinkIsFullError) {
+  const LatticeMetrics m = lattice_metrics({{0, 0}, {10, 0}}, 1.0);
+  EXPECT_EQ(m.links, 0u);
+  EXPECT_DOUBLE_EQ(m.mean_link_error, 1.0);
+  EXPECT_DOUBLE_EQ(m.well_linked_fraction, 0.0);
+  EXPECT_THROW(lattice_metrics({{0, 0}}, 1.0), std::invalid_argument);
+}
+
+TEST(ClosePairs, MatchesBruteForceAcrossCellsAndNegativeCoordinates) {
+  std::vector<Eigen::Vector2d> points;
+  // A deterministic scatter (a linear congruential generator) over [-3, 3)^2, plus a pair straddling the cell
+  // border at 0.
+  std::uint64_t state = 12345;
+  const auto uniform = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;  // [0, 1)
+  };
+  for (int i = 0; i < 200; ++i) points.emplace_back(6 * uniform() - 3, 6 * uniform() - 3);
+  points.emplace_back(-0.001, 0.0);
+  points.emplace_back(0.001, 0.0);
+  const double distance = 0.5;
+  std::vector<std::pair<std::size_t, std::size_t>> brute;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = i + 1; j < points.size(); ++j) {
+      if ((points[i] - points[j]).norm() < distance) brute.emplace_back(i, j);
+    }
+  }
+  ASSERT_GT(brute.size(), 100u);
+  EXPECT_EQ(close_pairs(points, distance), brute);
+  EXPECT_THROW(close_pairs(points, 0.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace swarm::orchestrator

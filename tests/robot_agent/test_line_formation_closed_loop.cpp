@@ -1,15 +1,6 @@
-// Closed loop without the world server: 4 "spring_damper_line" controllers drive unicycles in a tiny fake
-// world inside this test, and must form a straight line with equal spacing d0 = 1 from random starts.
-//
-// The fake world, kept simple on purpose:
-//   - foot-bots are unicycles integrating eq. (5) exactly over the tick from the commanded wheel speeds
-//     (instantaneous wheels, clamped to +-10 rad/s), wheel 1 = right_wheel_speed as the interface and the world's
-//     drive model define it; overlapping bodies (radius 0.085 m) are pushed apart, as a contact solver would;
-//   - tick 0.1 s; commands computed from tick k's readings move the robots from tick k to k+1;
-//   - readings are exact: the pose; a range-and-bearing packet from every robot within 3 m (range and bearing
-//     from the poses, payload from that sender's previous actions); 24 proximity sensors that read 0 unless
-//     another body's surface is within 0.1 m of this one's, then the sensor facing it reads 1 - gap / 0.1 and
-//     its two neighbours half that.
+// Closed loop without the world server: 4 "spring_damper_line" controllers drive unicycles in the fake world of
+// fake_world.hpp (exact readings, instantaneous wheels, contacts pushed apart, no occlusion unless asked), and must
+// form a straight line with equal spacing d0 = 1 from random starts.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,72 +9,26 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
-#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "robot_agent/control_interface/controller.hpp"
 #include "robot_agent/controllers/line_formation.hpp"
+#include "tests/robot_agent/fake_world.hpp"
 
 namespace swarm::agent {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTick = 0.1;
-constexpr double kRabRange = 3.0;
-constexpr double kBodyRadius = 0.085;
-constexpr double kProximityRange = 0.1;
-constexpr double kMaxWheelSpeed = 10.0;
-constexpr double kHalfAxle = 0.058;
-constexpr double kWheelRadius = 0.032;
-
-double wrap(double angle) { return std::atan2(std::sin(angle), std::cos(angle)); }
-
-// Uniform in [0, 1) from the raw 64-bit output, which the standard fixes (the distributions it does not).
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-std::vector<Pose2> random_starts(std::uint64_t seed, int count) {
-  std::mt19937_64 rng(seed);
-  std::vector<Pose2> poses;
-  while (static_cast<int>(poses.size()) < count) {
-    Pose2 pose{-2.5 + 5 * uniform(rng), -2.5 + 5 * uniform(rng), -kPi + 2 * kPi * uniform(rng)};
-    bool clear = true;
-    for (const Pose2& other : poses) clear = clear && std::hypot(pose.x - other.x, pose.y - other.y) >= 0.3;
-    if (clear) poses.push_back(pose);
-  }
-  return poses;
-}
-
-// Whether every robot can reach every other through range-and-bearing hops of at most `range`.
-bool connected(const std::vector<Pose2>& poses, double range) {
-  std::vector<bool> reached(poses.size(), false);
-  std::vector<std::size_t> frontier{0};
-  reached[0] = true;
-  while (!frontier.empty()) {
-    const std::size_t at = frontier.back();
-    frontier.pop_back();
-    for (std::size_t other = 0; other < poses.size(); ++other) {
-      if (!reached[other] && std::hypot(poses[other].x - poses[at].x, poses[other].y - poses[at].y) <= range) {
-        reached[other] = true;
-        frontier.push_back(other);
-      }
-    }
-  }
-  return std::all_of(reached.begin(), reached.end(), [](bool r) { return r; });
-}
-
-// Range-and-bearing impairments, off by default (the asserted runs use exact readings); the sweep uses them to
-// check how the chosen defaults cope with the real medium's noise and loss.
-struct Impairments {
-  double range_noise = 0;  // m, standard deviation; bearings get range_noise / range rad
-  double drop = 0;         // packet drop probability
-  std::uint64_t seed = 0;
-};
+using fake::connected;
+using fake::Impairments;
+using fake::kBodyRadius;
+using fake::kRabRange;
+using fake::kTick;
+using fake::random_starts;
 
 Impairments impairments_from_environment() {
   Impairments impairments;
@@ -92,160 +37,26 @@ Impairments impairments_from_environment() {
   return impairments;
 }
 
-class FakeFootBotWorld {
+// The shared fake world driving spring_damper_line controllers. `parked`: bodies with no controller (a
+// switched-off robot): they block, show on proximity, do not emit.
+class FakeFootBotWorld : public fake::FakeFootBotWorld {
  public:
-  // `parked`: bodies with no controller (a switched-off robot): they block, show on proximity, do not emit.
   FakeFootBotWorld(const std::vector<Pose2>& starts, const LineFormationParams& params,
                    const Impairments& impairments = {}, const std::vector<Pose2>& parked = {})
-      : poses_(starts), parked_(parked), impairments_(impairments), rng_(impairments.seed) {
-    for (std::size_t i = 0; i < starts.size(); ++i) {
-      ControllerContext context;
-      context.robot_id = "fb" + std::to_string(i);
-      context.tick_period = kTick;
-      controllers_.push_back(std::make_unique<LineFormationController>(params, context));
-      alive_.push_back(true);
-      last_actions_.emplace_back();
-    }
-  }
-
-  void tick() {
-    std::vector<FootBotActions> actions(poses_.size());
-    for (std::size_t i = 0; i < poses_.size(); ++i) {
-      if (alive_[i]) actions[i] = controllers_[i]->step(readings_for(i));
-    }
-    for (std::size_t i = 0; i < poses_.size(); ++i) {
-      if (alive_[i]) move(poses_[i], actions[i]);
-    }
-    separate();
-    last_actions_ = actions;
-    ++tick_;
-  }
-
-  void kill(std::size_t robot) { alive_[robot] = false; }
-  // Smallest distance between two body centres so far (moving or parked), m.
-  double closest_approach() const { return closest_; }
-  double time() const { return tick_ * kTick; }
-  const std::vector<Pose2>& poses() const { return poses_; }
-  std::vector<Pose2> alive_poses() const {
-    std::vector<Pose2> out;
-    for (std::size_t i = 0; i < poses_.size(); ++i) {
-      if (alive_[i]) out.push_back(poses_[i]);
-    }
-    return out;
-  }
+      : fake::FakeFootBotWorld(starts, factory(params), options(impairments, parked)) {}
 
  private:
-  double gaussian() {
-    // Box-Muller on the raw generator output, so the sequence does not depend on the standard library.
-    const double u1 = std::max(uniform(rng_), 1e-300);
-    const double u2 = uniform(rng_);
-    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
+  static fake::ControllerFactory factory(const LineFormationParams& params) {
+    return [params](const ControllerContext& context) {
+      return std::make_unique<LineFormationController>(params, context);
+    };
   }
-
-  FootBotReadings readings_for(std::size_t self) {
-    FootBotReadings readings;
-    readings.tick = tick_;
-    readings.time = time();
-    readings.pose = poses_[self];
-    for (std::size_t s = 0; s < kProximitySensors; ++s) {
-      readings.proximity[s].angle = wrap((7.5 + 15.0 * s) * kPi / 180);
-    }
-    for (const Pose2& body : parked_) sense_body(readings, body);
-    for (std::size_t other = 0; other < poses_.size(); ++other) {
-      if (other == self || !alive_[other]) continue;
-      const double dx = poses_[other].x - poses_[self].x;
-      const double dy = poses_[other].y - poses_[self].y;
-      const double distance = std::hypot(dx, dy);
-      const double bearing = wrap(std::atan2(dy, dx) - poses_[self].yaw);
-      if (distance <= kRabRange && !(impairments_.drop > 0 && uniform(rng_) < impairments_.drop)) {
-        RabReading packet;
-        packet.range = distance;
-        packet.horizontal_bearing = bearing;
-        if (impairments_.range_noise > 0) {
-          packet.range = std::max(0.0, distance + impairments_.range_noise * gaussian());
-          packet.horizontal_bearing = wrap(bearing + impairments_.range_noise / std::max(distance, 0.1) * gaussian());
-        }
-        packet.data = last_actions_[other].rab_data;
-        readings.rab.push_back(packet);
-      }
-      sense_body(readings, poses_[other]);
-    }
-    return readings;
+  static fake::WorldOptions options(const Impairments& impairments, const std::vector<Pose2>& parked) {
+    fake::WorldOptions options;
+    options.impairments = impairments;
+    options.parked = parked;
+    return options;
   }
-
-  // Proximity: the sensor facing a body whose surface is within range reads 1 - gap / range, its two
-  // neighbours half that.
-  static void sense_body(FootBotReadings& readings, const Pose2& body) {
-    const double dx = body.x - readings.pose.x;
-    const double dy = body.y - readings.pose.y;
-    const double gap = std::hypot(dx, dy) - 2 * kBodyRadius;
-    if (gap >= kProximityRange) return;
-    const double value = std::clamp(1 - gap / kProximityRange, 0.0, 1.0);
-    const double bearing = wrap(std::atan2(dy, dx) - readings.pose.yaw);
-    const int nearest = static_cast<int>(std::lround((bearing * 180 / kPi - 7.5) / 15.0));
-    for (int offset = -1; offset <= 1; ++offset) {
-      const int s = ((nearest + offset) % 24 + 24) % 24;
-      const double v = offset == 0 ? value : value / 2;
-      readings.proximity[s].value = std::max(readings.proximity[s].value, v);
-    }
-  }
-
-  static void move(Pose2& pose, const FootBotActions& action) {
-    const double left = std::clamp(action.left_wheel_speed, -kMaxWheelSpeed, kMaxWheelSpeed);
-    const double right = std::clamp(action.right_wheel_speed, -kMaxWheelSpeed, kMaxWheelSpeed);
-    // eq. (5), wheel 1 = right.
-    const double v = kWheelRadius / 2 * (left + right);
-    const double omega = kWheelRadius / (2 * kHalfAxle) * (right - left);
-    if (std::abs(omega) < 1e-9) {
-      pose.x += v * kTick * std::cos(pose.yaw);
-      pose.y += v * kTick * std::sin(pose.yaw);
-    } else {
-      const double yaw_next = pose.yaw + omega * kTick;
-      pose.x += v / omega * (std::sin(yaw_next) - std::sin(pose.yaw));
-      pose.y -= v / omega * (std::cos(yaw_next) - std::cos(pose.yaw));
-      pose.yaw = wrap(yaw_next);
-    }
-  }
-
-  void separate() {
-    for (std::size_t i = 0; i < poses_.size(); ++i) {
-      if (!alive_[i]) continue;
-      for (const Pose2& body : parked_) {
-        // A parked body does not move: push the robot out of it.
-        const double dx = poses_[i].x - body.x;
-        const double dy = poses_[i].y - body.y;
-        const double distance = std::hypot(dx, dy);
-        closest_ = std::min(closest_, distance);
-        const double overlap = 2 * kBodyRadius - distance;
-        if (overlap <= 0 || distance < 1e-12) continue;
-        poses_[i].x += dx / distance * overlap;
-        poses_[i].y += dy / distance * overlap;
-      }
-      for (std::size_t j = i + 1; j < poses_.size(); ++j) {
-        if (!alive_[i] || !alive_[j]) continue;
-        const double dx = poses_[j].x - poses_[i].x;
-        const double dy = poses_[j].y - poses_[i].y;
-        const double distance = std::hypot(dx, dy);
-        closest_ = std::min(closest_, distance);
-        const double overlap = 2 * kBodyRadius - distance;
-        if (overlap <= 0 || distance < 1e-12) continue;
-        poses_[i].x -= dx / distance * overlap / 2;
-        poses_[i].y -= dy / distance * overlap / 2;
-        poses_[j].x += dx / distance * overlap / 2;
-        poses_[j].y += dy / distance * overlap / 2;
-      }
-    }
-  }
-
-  std::vector<Pose2> poses_;
-  std::vector<Pose2> parked_;
-  Impairments impairments_;
-  std::mt19937_64 rng_;
-  std::vector<std::unique_ptr<LineFormationController>> controllers_;
-  std::vector<bool> alive_;
-  std::vector<FootBotActions> last_actions_;
-  std::uint32_t tick_ = 0;
-  double closest_ = std::numeric_limits<double>::infinity();
 };
 
 struct LineMetrics {

@@ -29,8 +29,8 @@ ControllerContext context_for(const std::string& id) {
   return context;
 }
 
-TEST(Registry, ListsBothControllers) {
-  ASSERT_EQ(controller_registry().size(), 2u);
+TEST(Registry, ListsEveryController) {
+  ASSERT_EQ(controller_registry().size(), 8u);
   ASSERT_NE(find_controller("spring_damper_line"), nullptr);
   ASSERT_NE(find_controller("eye_bot_circle"), nullptr);
   EXPECT_EQ(find_controller("nope"), nullptr);
@@ -42,6 +42,83 @@ TEST(Registry, ListsBothControllers) {
   EXPECT_FALSE(static_cast<bool>(circle().make_foot_bot));
   EXPECT_FALSE(line().description.empty());
   EXPECT_FALSE(circle().description.empty());
+}
+
+TEST(Registry, ListsTheBehaviours) {
+  for (const char* name : {"spring_damper_lattice", "spring_damper_circle", "spring_damper_leader", "aggregation",
+                           "dispersion", "flocking"}) {
+    const ControllerInfo* info = find_controller(name);
+    ASSERT_NE(info, nullptr) << name;
+    EXPECT_EQ(info->kind, Kind::FootBot) << name;
+    EXPECT_TRUE(static_cast<bool>(info->make_foot_bot)) << name;
+    EXPECT_FALSE(static_cast<bool>(info->make_eye_bot)) << name;
+    EXPECT_FALSE(info->description.empty()) << name;
+    // Every one builds with its defaults, and rejects an unknown parameter.
+    EXPECT_NE(info->make_foot_bot({}, context_for("fb3")), nullptr) << name;
+    EXPECT_THROW(info->make_foot_bot({{"bogus", "1"}}, context_for("fb3")), ParameterError) << name;
+    EXPECT_THROW(info->make_foot_bot({}, context_for("footbot")), ParameterError) << name;
+  }
+  const auto names_of = [](const char* controller) {
+    std::set<std::string> names;
+    for (const ParamInfo& param : find_controller(controller)->params) names.insert(param.name);
+    return names;
+  };
+  const auto lattice = names_of("spring_damper_lattice");
+  for (const char* name : {"k", "c", "lambda", "d0", "sensing_range", "k_aggregate", "aggregate_below", "k_avoid",
+                           "drag", "neighbour_timeout", "rate_filter"}) {
+    EXPECT_TRUE(lattice.count(name)) << name;
+  }
+  const auto circle_names = names_of("spring_damper_circle");
+  for (const char* name : {"k", "c", "lambda", "radius", "centre_x", "centre_y", "count", "k_radial"}) {
+    EXPECT_TRUE(circle_names.count(name)) << name;
+  }
+  EXPECT_FALSE(circle_names.count("d0")) << "the rest length is the chord";
+  const auto leader = names_of("spring_damper_leader");
+  for (const char* name : {"k", "c", "d0", "leader_id", "leader_vx", "leader_vy", "leader_start", "leader_stop",
+                           "leader_accel", "feedforward", "k_rejoin"}) {
+    EXPECT_TRUE(leader.count(name)) << name;
+  }
+  EXPECT_TRUE(names_of("aggregation").count("stop_distance"));
+  EXPECT_TRUE(names_of("dispersion").count("distance"));
+  for (const char* name : {"cruise_speed", "flock_range", "separation", "w_alignment", "w_cohesion", "w_separation",
+                           "goal_x", "goal_y", "w_goal"}) {
+    EXPECT_TRUE(names_of("flocking").count(name)) << name;
+  }
+  EXPECT_FALSE(names_of("flocking").count("max_speed")) << "named cruise_speed";
+}
+
+TEST(Registry, BehaviourDefaults) {
+  const auto lattice = resolve_params(*find_controller("spring_damper_lattice"), {});
+  EXPECT_EQ(lattice.at("k"), 7.0);
+  EXPECT_EQ(lattice.at("c"), 1.0);
+  EXPECT_EQ(lattice.at("lambda"), 4.0);
+  EXPECT_EQ(lattice.at("d0"), 1.0);
+  EXPECT_EQ(lattice.at("sensing_range"), 1.2);
+  const auto circle_values = resolve_params(*find_controller("spring_damper_circle"), {});
+  EXPECT_EQ(circle_values.at("radius"), 2.0);
+  EXPECT_EQ(circle_values.at("count"), 0.0);
+  const auto leader = resolve_params(*find_controller("spring_damper_leader"), {});
+  EXPECT_EQ(leader.at("leader_vx"), 0.1);
+  EXPECT_EQ(leader.at("leader_id"), 0.0);
+}
+
+TEST(Factories, LatticeSensingRangeRule) {
+  try {
+    find_controller("spring_damper_lattice")->make_foot_bot({{"sensing_range", "2"}}, context_for("fb1"));
+    FAIL() << "sensing_range 2 accepted";
+  } catch (const ParameterError& error) {
+    EXPECT_STREQ(error.what(),
+                 "controller 'spring_damper_lattice': sensing_range = 2 must lie strictly between d0 = 1 and d0 "
+                 "sqrt(3) = 1.73205 (eq. 15: links to nearest neighbours only)");
+  }
+  // SR scales with d0: 1.2 m is below d0 = 1.5 m.
+  EXPECT_THROW(find_controller("spring_damper_lattice")->make_foot_bot({{"d0", "1.5"}}, context_for("fb1")),
+               ParameterError);
+  EXPECT_NE(find_controller("spring_damper_lattice")
+                ->make_foot_bot({{"d0", "1.5"}, {"sensing_range", "1.8"}}, context_for("fb1")),
+            nullptr);
+  EXPECT_THROW(find_controller("spring_damper_leader")->make_foot_bot({{"sensing_range", "0.5"}}, context_for("fb1")),
+               ParameterError);
 }
 
 TEST(Registry, ParamsAreDocumentedAndDefaultsInRange) {

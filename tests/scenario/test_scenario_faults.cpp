@@ -105,3 +105,66 @@ TEST(ScenarioFaults, ErrorsNameTheElementAndTheAllowedValues) {
 
 }  // namespace
 }  // namespace swarm::scenario
+
+namespace swarm::scenario {
+namespace {
+
+std::string with_network(const std::string& links) {
+  return R"(<argos-configuration>
+  <framework><experiment length="60" ticks_per_second="10" random_seed="5"/></framework>
+  <controllers><spring_damper_line id="sdl"><params/></spring_damper_line></controllers>
+  <arena size="10,10,4" center="0,0,2">
+    <foot-bot id="fb0"><body position="0,0,0" orientation="0,0,0"/><controller config="sdl"/></foot-bot>
+    <foot-bot id="fb1"><body position="1,0,0" orientation="0,0,0"/><controller config="sdl"/></foot-bot>
+  </arena>
+  <cosimulation><network>)" + links + R"(</network></cosimulation>
+</argos-configuration>)";
+}
+
+TEST(ScenarioNetwork, GlobalLinksThenPerRobotOverrides) {
+  const Scenario s = parse_scenario(with_network(R"(<link robot="*" latency="0.05" loss="0.2"/>
+      <link robot="fb1" direction="sensors" jitter="0.01" bandwidth="5000" reorder="0.1"/>)"),
+                                    "net.argos");
+  const RobotDef& fb0 = s.robots[0];
+  const RobotDef& fb1 = s.robots[1];
+  EXPECT_DOUBLE_EQ(fb0.sensors_link.latency, 0.05);
+  EXPECT_DOUBLE_EQ(fb0.commands_link.loss, 0.2);
+  EXPECT_TRUE(fb0.commands_link.active());
+  // fb1's sensor link was replaced as a whole; its command link keeps the global one.
+  EXPECT_DOUBLE_EQ(fb1.sensors_link.latency, 0.0);
+  EXPECT_DOUBLE_EQ(fb1.sensors_link.jitter, 0.01);
+  EXPECT_DOUBLE_EQ(fb1.sensors_link.bandwidth, 5000);
+  EXPECT_DOUBLE_EQ(fb1.sensors_link.reorder, 0.1);
+  EXPECT_DOUBLE_EQ(fb1.commands_link.latency, 0.05);
+  EXPECT_DOUBLE_EQ(fb1.commands_link.loss, 0.2);
+}
+
+TEST(ScenarioNetwork, NoNetworkMeansPerfectLinks) {
+  const Scenario s = parse_scenario(with_network(""), "net.argos");
+  EXPECT_FALSE(s.robots[0].sensors_link.active());
+  EXPECT_FALSE(s.robots[1].commands_link.active());
+}
+
+TEST(ScenarioNetwork, ErrorsNameTheAttribute) {
+  auto error_of_net = [](const std::string& links) -> std::string {
+    try {
+      parse_scenario(with_network(links), "net.argos");
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::string e = error_of_net(R"(<link robot="*" loss="1.5"/>)");
+  EXPECT_NE(e.find("link@loss"), std::string::npos) << e;
+  e = error_of_net(R"(<link robot="*" latency="-0.1"/>)");
+  EXPECT_NE(e.find("link@latency"), std::string::npos) << e;
+  e = error_of_net(R"(<link robot="fb7" loss="0.1"/>)");
+  EXPECT_NE(e.find("link@robot"), std::string::npos) << e;
+  e = error_of_net(R"(<link robot="*" direction="up" loss="0.1"/>)");
+  EXPECT_NE(e.find("sensors, commands or both"), std::string::npos) << e;
+  e = error_of_net(R"(<link robot="*" jitter="nan"/>)");
+  EXPECT_NE(e.find("link@jitter"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace swarm::scenario

@@ -499,8 +499,9 @@ TEST(ScenarioErrors, UnknownElement) {
   xml.tail = "<media><led id=\"leds\"/></media>";
   expect_error(xml, {"/argos-configuration/media/led: unknown element 'led' in <media> (one of: range_and_bearing)"});
   xml = Xml{};
-  xml.tail = "<cosimulation><faults/></cosimulation>";
-  expect_error(xml, {"/argos-configuration/cosimulation/faults: unknown element 'faults'", "(one of: time, output)"});
+  xml.tail = "<cosimulation><outage/></cosimulation>";
+  expect_error(xml, {"/argos-configuration/cosimulation/outage: unknown element 'outage'",
+                     "(one of: time, output, faults, network)"});
   xml = Xml{};
   xml.arena = R"(<foot-bot id="f"><body position="0,0,0"/><controller config="sdl"/><leds/></foot-bot>)";
   expect_error(xml, {"/argos-configuration/arena/foot-bot/leds: unknown element 'leds' in <foot-bot> "

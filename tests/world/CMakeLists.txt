@@ -7,3 +7,5 @@ swarm_add_test(test_positioning SOURCES test_positioning.cpp LIBS swarm_world_mo
 swarm_add_test(test_rab_medium SOURCES test_rab_medium.cpp LIBS swarm_world_models)
 
 # world simulation tests (lead)
+swarm_add_test(test_impairment SOURCES test_impairment.cpp LIBS swarm_world_models)
+swarm_add_test(test_world SOURCES test_world.cpp LIBS swarm_world_sim)

@@ -1,7 +1,10 @@
 #include "world/media/rab_medium.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
+#include <numeric>
 
 #include "world/sensors/positioning.hpp"
 
@@ -9,6 +12,8 @@ namespace swarm::world {
 namespace {
 
 double wrap_angle(double angle) {
+  // Already in (-pi, pi] (atan2's range but for -pi): remainder would return it unchanged, bit for bit.
+  if (angle > -M_PI && angle <= M_PI) return angle;
   angle = std::remainder(angle, 2 * M_PI);
   return angle <= -M_PI ? angle + 2 * M_PI : angle;
 }
@@ -22,7 +27,7 @@ constexpr double kMinBearingNoiseRange = 0.01;
 RabMedium::RabMedium(const RabMediumParams& params, std::uint64_t seed) : params_(params), rng_(seed) {}
 
 void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet& obstacles,
-                        std::vector<std::vector<RabPacketOut>>& inbox) {
+                        std::vector<std::vector<RabPacketOut>>& inbox, const ParallelFor& parallel_for) {
   const std::size_t count = devices.size();
   inbox.resize(count);
   for (auto& packets : inbox) packets.clear();
@@ -50,6 +55,14 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
                     std::isfinite(lo.y()) && std::isfinite(hi.x()) && std::isfinite(hi.y());
   double cell = std::max(params_.grid_cell_size, max_range);
   long width = 1, height = 1;
+  auto cell_of = [&](const Eigen::Vector3d& p) {
+    // Truncation instead of floor: they differ only below 0, where the clamp makes both 0.
+    const long cx = std::clamp(static_cast<long>((p.x() - lo.x()) / cell), 0L, width - 1);
+    const long cy = std::clamp(static_cast<long>((p.y() - lo.y()) / cell), 0L, height - 1);
+    return static_cast<std::size_t>(cy * width + cx);
+  };
+  receiver_order_.resize(count);
+  std::iota(receiver_order_.begin(), receiver_order_.end(), 0);
   if (grid) {
     // A wide, sparse layout gets larger cells (still correct) so the grid stays O(N) in memory.
     const double max_cells = 4.0 * static_cast<double>(count) + 256;
@@ -60,11 +73,6 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
     height = static_cast<long>(std::floor((hi.y() - lo.y()) / cell)) + 1;
     cell_start_.assign(static_cast<std::size_t>(width * height) + 1, 0);
     cell_items_.clear();
-    auto cell_of = [&](const Eigen::Vector3d& p) {
-      const long cx = std::clamp(static_cast<long>(std::floor((p.x() - lo.x()) / cell)), 0L, width - 1);
-      const long cy = std::clamp(static_cast<long>(std::floor((p.y() - lo.y()) / cell)), 0L, height - 1);
-      return static_cast<std::size_t>(cy * width + cx);
-    };
     std::size_t emitters = 0;
     for (const RabDevice& d : devices) {
       if (!d.emitting || !(d.range > 0)) continue;
@@ -80,87 +88,191 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
       // Filled in index order, so each cell's list is sorted by sender index.
       cell_items_[static_cast<std::size_t>(fill[cell_of(d.position)]++)] = static_cast<std::int32_t>(j);
     }
+    // Receivers in the order of their cells (index order within a cell), so that receivers handled one after
+    // the other look at the same neighbourhood and find its devices and bodies in cache. Only the order of
+    // the work changes: each receiver's packets are its own.
+    // A counting sort, stable, like the emitters' grid above.
+    receiver_cell_.resize(count);
+    receiver_start_.assign(cell_start_.size(), 0);
+    for (std::size_t i = 0; i < count; ++i) {
+      const RabDevice& d = devices[i];
+      receiver_cell_[i] = std::isfinite(d.position.x()) && std::isfinite(d.position.y()) ? cell_of(d.position) : 0;
+      ++receiver_start_[receiver_cell_[i] + 1];
+    }
+    for (std::size_t c = 1; c < receiver_start_.size(); ++c) receiver_start_[c] += receiver_start_[c - 1];
+    for (std::size_t i = 0; i < count; ++i) {
+      receiver_order_[static_cast<std::size_t>(receiver_start_[receiver_cell_[i]]++)] = static_cast<std::int32_t>(i);
+    }
   }
 
-  std::vector<std::int32_t> candidates;
-  struct Received {
-    RabPacketOut packet;
-    double true_range;
+  auto run = [&](const std::function<void(std::size_t, std::size_t)>& body) {
+    if (parallel_for) {
+      parallel_for(count, body);
+    } else {
+      body(0, count);
+    }
   };
-  std::vector<Received> received;
-  for (std::size_t i = 0; i < count; ++i) {
-    const RabDevice& receiver = devices[i];
-    candidates.clear();
-    if (grid) {
-      const long cx = static_cast<long>(std::floor((receiver.position.x() - lo.x()) / cell));
-      const long cy = static_cast<long>(std::floor((receiver.position.y() - lo.y()) / cell));
-      for (long y = std::max(0L, cy - 1); y <= std::min(height - 1, cy + 1); ++y) {
-        for (long x = std::max(0L, cx - 1); x <= std::min(width - 1, cx + 1); ++x) {
-          const std::size_t c = static_cast<std::size_t>(y * width + x);
-          candidates.insert(candidates.end(), cell_items_.begin() + cell_start_[c],
-                            cell_items_.begin() + cell_start_[c + 1]);
+
+  // Pass 1, geometry: for each receiver, the emitters that reach it unoccluded, in sender order, into its
+  // inbox with their true range. No random draws, so the receivers can go in any order and on any thread.
+  std::atomic<std::uint64_t> in_range{0}, occluded{0};
+  run([&](std::size_t begin, std::size_t end) {
+    struct Candidate {
+      std::int32_t sender;
+      double range;
+    };
+    std::vector<Candidate> candidates;
+    SegmentFan fan;
+    std::size_t region_cell = std::numeric_limits<std::size_t>::max();
+    std::uint64_t part_in_range = 0, part_occluded = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      const auto i = static_cast<std::size_t>(receiver_order_[k]);
+      const RabDevice& receiver = devices[i];
+      if (grid && params_.check_occlusions && receiver_cell_[i] != region_cell) {
+        // The receivers come cell by cell: the bodies around a cell, as far as any emitter's range, are
+        // taken from the obstacle grid once for all its receivers.
+        region_cell = receiver_cell_[i];
+        const Eigen::Vector2d cell_lo = lo + cell * Eigen::Vector2d(static_cast<double>(region_cell % width),
+                                                                    static_cast<double>(region_cell / width));
+        const Eigen::Vector2d around = Eigen::Vector2d::Constant(max_range + 0.01);
+        fan.gather_region(obstacles, cell_lo - around, cell_lo + Eigen::Vector2d::Constant(cell) + around);
+      }
+      candidates.clear();
+      auto consider = [&](std::int32_t j) {
+        if (static_cast<std::size_t>(j) == i) return;
+        const RabDevice& emitter = devices[static_cast<std::size_t>(j)];
+        const double range_squared = (emitter.position - receiver.position).squaredNorm();
+        // Far beyond the range (by more than any rounding): out, without the square root. Otherwise the
+        // exact test below decides, on the same numbers as ever.
+        if (range_squared > emitter.range * emitter.range * (1 + 1e-9)) return;
+        const double range = std::sqrt(range_squared);  // = .norm()
+        if (range > emitter.range) return;  // ARGoS: the emitter's range decides
+        candidates.push_back({j, range});
+      };
+      if (grid) {
+        const long cx = static_cast<long>(std::floor((receiver.position.x() - lo.x()) / cell));
+        const long cy = static_cast<long>(std::floor((receiver.position.y() - lo.y()) / cell));
+        for (long y = std::max(0L, cy - 1); y <= std::min(height - 1, cy + 1); ++y) {
+          for (long x = std::max(0L, cx - 1); x <= std::min(width - 1, cx + 1); ++x) {
+            const std::size_t c = static_cast<std::size_t>(y * width + x);
+            for (std::int32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
+              consider(cell_items_[static_cast<std::size_t>(e)]);
+            }
+          }
+        }
+        // Senders in index order (the cells' lists are each sorted, not their union): the inbox order and
+        // the order of pass 2's random draws depend on it. Only those in range are sorted.
+        std::sort(candidates.begin(), candidates.end(),
+                  [](const Candidate& a, const Candidate& b) { return a.sender < b.sender; });
+      } else {
+        for (std::size_t j = 0; j < count; ++j) {
+          if (devices[j].emitting && devices[j].range > 0) consider(static_cast<std::int32_t>(j));
         }
       }
-      std::sort(candidates.begin(), candidates.end());  // senders in index order: the rng stream depends on it
-    } else {
-      for (std::size_t j = 0; j < count; ++j) {
-        if (devices[j].emitting && devices[j].range > 0) candidates.push_back(static_cast<std::int32_t>(j));
+      if (params_.check_occlusions && !candidates.empty()) {
+        // Every line of sight to this receiver is at most as long as the farthest candidate's range (padded:
+        // range^2 rounds either way of the squared length the fan computes, and a longer segment than the
+        // reach would go the slow way).
+        double reach = 0;
+        for (const Candidate& candidate : candidates) reach = std::max(reach, candidate.range);
+        fan.gather(obstacles, receiver.position, receiver.owner, reach * (1 + 1e-9));
+      }
+      std::vector<RabPacketOut>& packets = inbox[i];
+      for (const Candidate& candidate : candidates) {
+        ++part_in_range;
+        const RabDevice& emitter = devices[static_cast<std::size_t>(candidate.sender)];
+        // = obstacles.segment_blocked(emitter.position, receiver.position, emitter.owner, receiver.owner)
+        if (params_.check_occlusions && fan.blocked(emitter.position, emitter.owner)) {
+          ++part_occluded;
+          continue;
+        }
+        RabPacketOut packet;
+        packet.sender = candidate.sender;
+        packet.range = candidate.range;
+        packets.push_back(packet);
       }
     }
+    in_range += part_in_range;
+    occluded += part_occluded;
+  });
+  stats_.in_range += in_range;
+  stats_.occluded += occluded;
 
-    received.clear();
-    const double cos_yaw = std::cos(receiver.yaw), sin_yaw = std::sin(receiver.yaw);
-    for (const std::int32_t j : candidates) {
-      if (static_cast<std::size_t>(j) == i) continue;
-      const RabDevice& emitter = devices[static_cast<std::size_t>(j)];
-      const Eigen::Vector3d offset = emitter.position - receiver.position;
-      const double range = offset.norm();
-      if (range > emitter.range) continue;  // ARGoS: the emitter's range decides
-      ++stats_.in_range;
-      if (params_.check_occlusions &&
-          obstacles.segment_blocked(emitter.position, receiver.position, emitter.owner, receiver.owner)) {
-        ++stats_.occluded;
-        continue;
+  // Pass 2, packets: drops, bearings, noise and the nearest-first bound, receiver by receiver. The random
+  // draws come from one stream in receiver-index then sender order, so when there are draws this pass runs
+  // in that order on this thread; without draws every receiver is independent again.
+  std::atomic<std::uint64_t> dropped{0}, delivered{0}, truncated{0};
+  auto finish = [&](std::size_t begin, std::size_t end) {
+    struct Received {
+      RabPacketOut packet;
+      double true_range;
+    };
+    std::vector<Received> received;
+    std::uint64_t part_dropped = 0, part_delivered = 0, part_truncated = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const RabDevice& receiver = devices[i];
+      std::vector<RabPacketOut>& packets = inbox[i];
+      if (packets.empty()) continue;
+      received.clear();
+      const double cos_yaw = std::cos(receiver.yaw), sin_yaw = std::sin(receiver.yaw);
+      for (const RabPacketOut& visible : packets) {
+        if (params_.packet_drop_prob > 0 && portable_uniform(rng_) < params_.packet_drop_prob) {
+          ++part_dropped;
+          continue;
+        }
+        const RabDevice& emitter = devices[static_cast<std::size_t>(visible.sender)];
+        const Eigen::Vector3d offset = emitter.position - receiver.position;
+        const double range = visible.range;
+        // Rotate the offset into the receiver frame (by -yaw): bearing counter-clockwise from its heading.
+        const double local_x = cos_yaw * offset.x() + sin_yaw * offset.y();
+        const double local_y = -sin_yaw * offset.x() + cos_yaw * offset.y();
+        Received r;
+        r.true_range = range;
+        r.packet.sender = visible.sender;
+        r.packet.range = range;
+        r.packet.horizontal_bearing = wrap_angle(std::atan2(local_y, local_x));
+        // Elevation atan2(dz, horizontal distance); for dz = +-0 (two devices at one height, every pair of
+        // foot-bots) that is dz itself, without the hypot and the atan2.
+        r.packet.vertical_bearing =
+            offset.z() == 0 ? offset.z() : std::atan2(offset.z(), std::hypot(offset.x(), offset.y()));
+        r.packet.payload = emitter.payload;
+        if (params_.noise_std_dev > 0) {
+          const double bearing_std_dev = params_.noise_std_dev / std::max(range, kMinBearingNoiseRange);
+          r.packet.range = std::max(0.0, range + params_.noise_std_dev * portable_normal(rng_));
+          r.packet.horizontal_bearing =
+              wrap_angle(r.packet.horizontal_bearing + bearing_std_dev * portable_normal(rng_));
+          r.packet.vertical_bearing = std::clamp(r.packet.vertical_bearing + bearing_std_dev * portable_normal(rng_),
+                                                 -M_PI / 2, M_PI / 2);
+        }
+        received.push_back(r);
       }
-      if (params_.packet_drop_prob > 0 && portable_uniform(rng_) < params_.packet_drop_prob) {
-        ++stats_.dropped;
-        continue;
-      }
-      // Rotate the offset into the receiver frame (by -yaw): bearing counter-clockwise from its heading.
-      const double local_x = cos_yaw * offset.x() + sin_yaw * offset.y();
-      const double local_y = -sin_yaw * offset.x() + cos_yaw * offset.y();
-      const double horizontal_distance = std::hypot(offset.x(), offset.y());
-      Received r;
-      r.true_range = range;
-      r.packet.sender = j;
-      r.packet.range = range;
-      r.packet.horizontal_bearing = wrap_angle(std::atan2(local_y, local_x));
-      r.packet.vertical_bearing = std::atan2(offset.z(), horizontal_distance);
-      r.packet.payload = emitter.payload;
-      if (params_.noise_std_dev > 0) {
-        const double bearing_std_dev = params_.noise_std_dev / std::max(range, kMinBearingNoiseRange);
-        r.packet.range = std::max(0.0, range + params_.noise_std_dev * portable_normal(rng_));
-        r.packet.horizontal_bearing =
-            wrap_angle(r.packet.horizontal_bearing + bearing_std_dev * portable_normal(rng_));
-        r.packet.vertical_bearing = std::clamp(r.packet.vertical_bearing + bearing_std_dev * portable_normal(rng_),
-                                               -M_PI / 2, M_PI / 2);
-      }
-      received.push_back(r);
-    }
 
-    if (received.size() > params_.max_packets_per_receiver) {
-      // Keep the nearest (true range; ties by sender index), then restore the sender order.
-      std::stable_sort(received.begin(), received.end(),
-                       [](const Received& a, const Received& b) { return a.true_range < b.true_range; });
-      stats_.truncated += received.size() - params_.max_packets_per_receiver;
-      received.resize(params_.max_packets_per_receiver);
-      std::sort(received.begin(), received.end(),
-                [](const Received& a, const Received& b) { return a.packet.sender < b.packet.sender; });
+      if (received.size() > params_.max_packets_per_receiver) {
+        // Keep the nearest (true range; ties by sender index), then restore the sender order.
+        std::stable_sort(received.begin(), received.end(),
+                         [](const Received& a, const Received& b) { return a.true_range < b.true_range; });
+        part_truncated += received.size() - params_.max_packets_per_receiver;
+        received.resize(params_.max_packets_per_receiver);
+        std::sort(received.begin(), received.end(),
+                  [](const Received& a, const Received& b) { return a.packet.sender < b.packet.sender; });
+      }
+      part_delivered += received.size();
+      packets.clear();
+      for (const Received& r : received) packets.push_back(r.packet);
     }
-    stats_.delivered += received.size();
-    inbox[i].reserve(received.size());
-    for (const Received& r : received) inbox[i].push_back(r.packet);
+    dropped += part_dropped;
+    delivered += part_delivered;
+    truncated += part_truncated;
+  };
+  const bool draws = params_.packet_drop_prob > 0 || params_.noise_std_dev > 0;
+  if (draws) {
+    finish(0, count);
+  } else {
+    run(finish);
   }
+  stats_.dropped += dropped;
+  stats_.delivered += delivered;
+  stats_.truncated += truncated;
 }
 
 }  // namespace swarm::world

@@ -2,11 +2,18 @@
 // Range-and-bearing medium as ARGoS models it: every robot emits its payload each tick to every receiver
 // within the emitter's range, unless the line of sight is occluded (robot bodies and boxes; switchable),
 // with Gaussian noise on the range and a packet-drop probability. A uniform grid keyed by range keeps a tick
-// O(N k) rather than O(N^2). Deterministic for a given seed and input order.
+// O(N k) rather than O(N^2). Deterministic for a given seed and input order, with or without threads.
+//
+// A tick is two passes. Geometry (who reaches whom unoccluded) draws no random numbers, so it goes receiver by
+// receiver in grid-cell order (neighbours one after the other, in cache), on several threads if given, with
+// the occlusion tests of one receiver's lines of sight batched by a SegmentFan (world/sensors/obstacles.hpp).
+// Packets (drops, bearings, noise, the nearest-first bound) then go in receiver-index and sender order, as the
+// random stream requires; without noise and drops that pass is parallel too.
 #include <Eigen/Core>
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -51,13 +58,21 @@ struct RabStats {
   std::uint64_t truncated = 0;    // received but over max_packets_per_receiver (the farthest ones)
 };
 
+// Runs body(begin, end) over sub-ranges that together cover [0, count) exactly once, possibly several at once on
+// other threads, and returns when all are done. The medium only hands it work whose result does not depend on
+// how the range is split or in which order the parts run, so any split gives the same inboxes.
+using ParallelFor =
+    std::function<void(std::size_t count, const std::function<void(std::size_t begin, std::size_t end)>& body)>;
+
 class RabMedium {
  public:
   RabMedium(const RabMediumParams& params, std::uint64_t seed);
 
   // inbox[i] receives the packets for device i, ordered by sender index. inbox is resized to devices.size().
+  // parallel_for, when given, runs the per-receiver work (see ParallelFor); the inboxes and stats are the same
+  // with or without it, bit for bit.
   void deliver(const std::vector<RabDevice>& devices, const ObstacleSet& obstacles,
-               std::vector<std::vector<RabPacketOut>>& inbox);
+               std::vector<std::vector<RabPacketOut>>& inbox, const ParallelFor& parallel_for = nullptr);
 
   const RabStats& stats() const { return stats_; }
 
@@ -66,6 +81,9 @@ class RabMedium {
   std::mt19937_64 rng_;
   RabStats stats_;
   std::vector<std::int32_t> cell_start_, cell_items_;  // reused grid storage
+  std::vector<std::int32_t> receiver_order_;           // receivers grouped by grid cell, reused
+  std::vector<std::size_t> receiver_cell_;
+  std::vector<std::int32_t> receiver_start_;
 };
 
 }  // namespace swarm::world

@@ -1,8 +1,56 @@
 #include "world/physics/ground_physics.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace swarm::world {
+namespace {
+
+// Bit-for-bit equality (== would take -0 for +0), the condition for reusing a pure function's result.
+template <typename T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+bool same_bits(const WheelSpeeds& a, const WheelSpeeds& b) {
+  return same_bits(a.left, b.left) && same_bits(a.right, b.right);
+}
+
+std::uint64_t bits_of(double value) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+// splitmix64's finaliser, to spread the inputs' bits over the cache slots.
+std::uint64_t mix(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+WheelSpeeds GroundPhysics::cached_step_wheels(const WheelSpeeds& current, const WheelSpeeds& commanded,
+                                              double dt) {
+  if (wheel_cache_.empty()) wheel_cache_.resize(kWheelCacheSlots);
+  std::uint64_t key = mix(bits_of(current.left));
+  key = mix(key ^ bits_of(current.right));
+  key = mix(key ^ bits_of(commanded.left));
+  key = mix(key ^ bits_of(commanded.right));
+  key = mix(key ^ bits_of(dt));
+  WheelCacheSlot& slot = wheel_cache_[key & (kWheelCacheSlots - 1)];
+  if (slot.used && same_bits(slot.current, current) && same_bits(slot.commanded, commanded) &&
+      same_bits(slot.dt, dt)) {
+    return slot.result;
+  }
+  slot.used = true;
+  slot.current = current;
+  slot.commanded = commanded;
+  slot.dt = dt;
+  slot.result = step_wheels(drive_, current, commanded, dt);
+  return slot.result;
+}
 
 GroundPhysics::GroundPhysics(const GroundPhysicsParams& params, const FootBotDriveParams& drive,
                              const std::vector<scenario::BoxDef>& boxes)
@@ -55,6 +103,7 @@ int GroundPhysics::add_foot_bot(double x, double y, double yaw) {
   state.y = y;
   state.yaw = yaw;
   states_.push_back(state);
+  memos_.emplace_back();
   return static_cast<int>(states_.size()) - 1;
 }
 
@@ -68,15 +117,30 @@ void GroundPhysics::step(double dt, int substeps) {
   for (int s = 0; s < substeps; ++s) {
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       FootBotBodyState& state = states_[i];
+      SubstepMemo& memo = memos_[i];
       b2Body* body = bodies_[i];
       // Wheels: eq. (10) integrated over the sub-step, then eq. (5) for the chassis. The chassis velocity
       // Box2D ended the last sub-step with (after contacts) is replaced by the wheels' one: wheels do not slip
       // sideways, so the lateral component is the non-holonomic constraint's zero.
-      state.wheels = step_wheels(drive_, state.wheels, state.commanded, h);
+      if (!(memo.valid && same_bits(memo.wheels_in, state.wheels) && same_bits(memo.commanded, state.commanded) &&
+            same_bits(memo.h, h))) {
+        memo.valid = true;
+        memo.wheels_in = state.wheels;
+        memo.commanded = state.commanded;
+        memo.h = h;
+        memo.wheels_out = cached_step_wheels(state.wheels, state.commanded, h);
+      }
+      state.wheels = memo.wheels_out;
       const ChassisVelocity chassis = chassis_velocity(drive_, state.wheels);
       const float angle = body->GetAngle();
-      body->SetLinearVelocity(b2Vec2(static_cast<float>(chassis.forward * std::cos(angle)),
-                                     static_cast<float>(chassis.forward * std::sin(angle))));
+      if (!(memo.heading_valid && same_bits(memo.angle, angle))) {
+        memo.heading_valid = true;
+        memo.angle = angle;
+        memo.cos_angle = std::cos(angle);
+        memo.sin_angle = std::sin(angle);
+      }
+      body->SetLinearVelocity(b2Vec2(static_cast<float>(chassis.forward * memo.cos_angle),
+                                     static_cast<float>(chassis.forward * memo.sin_angle)));
       body->SetAngularVelocity(static_cast<float>(chassis.yaw_rate));
     }
     world_->Step(static_cast<float>(h), params_.velocity_iterations, params_.position_iterations);

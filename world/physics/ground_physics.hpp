@@ -53,12 +53,41 @@ class GroundPhysics {
     int began = 0;
   };
 
+  // step_wheels and the heading's cos and sin are pure functions, and in a swarm most of their calls repeat
+  // earlier ones bit for bit, so their results are reused (they were a third of the physics stage,
+  // bench/RESULTS.md). Reuse needs bit-identical inputs, so it returns exactly what a new call would.
+  //  - A robot driving at a constant command reaches the wheel loop's fixed point within about a second (50 to
+  //    100 sub-steps, after which step_wheels returns its input exactly), and a robot going straight keeps its
+  //    heading: each body remembers its last call (SubstepMemo).
+  //  - After a command change, every robot that was at the same fixed point goes through the same sequence of
+  //    wheel speeds: the calls are shared between robots through a direct-mapped cache keyed by the inputs'
+  //    bits (a slot is overwritten on a collision, which costs a recomputation and nothing else).
+  struct SubstepMemo {
+    bool valid = false;
+    WheelSpeeds wheels_in, commanded, wheels_out;  // step_wheels(drive_, wheels_in, commanded, h)
+    double h = 0;
+    bool heading_valid = false;
+    float angle = 0;                              // Box2D's body angle, and its cos and sin as doubles
+    double cos_angle = 1, sin_angle = 0;
+  };
+
+  struct WheelCacheSlot {
+    bool used = false;
+    WheelSpeeds current, commanded;
+    double dt = 0;
+    WheelSpeeds result;
+  };
+  static constexpr std::size_t kWheelCacheSlots = std::size_t{1} << 15;
+  WheelSpeeds cached_step_wheels(const WheelSpeeds& current, const WheelSpeeds& commanded, double dt);
+
   GroundPhysicsParams params_;
   FootBotDriveParams drive_;
   ContactCounter contacts_;  // before world_: it must outlive the b2World that calls it
   std::unique_ptr<b2World> world_;
   std::vector<b2Body*> bodies_;
   std::vector<FootBotBodyState> states_;
+  std::vector<SubstepMemo> memos_;  // parallel to bodies_
+  std::vector<WheelCacheSlot> wheel_cache_;  // kWheelCacheSlots, allocated on first use
 };
 
 }  // namespace swarm::world

@@ -33,20 +33,43 @@ double proximity_response(const ProximityParams& params, double distance) {
   return std::min(1.0, kNumerator / (scaled + kOffset));
 }
 
-ProximityScan sense_proximity(const ProximityParams& params, const ObstacleSet& obstacles,
-                              const Eigen::Vector2d& position, double yaw, std::int32_t self) {
-  ProximityScan scan;
-  const int count = std::clamp(params.count, 0, static_cast<int>(scan.value.size()));
-  for (int i = 0; i < count; ++i) {
+ProximityRing make_proximity_ring(const ProximityParams& params) {
+  ProximityRing ring;
+  ring.params = params;
+  ring.count = std::clamp(params.count, 0, static_cast<int>(ring.angle.size()));
+  for (int i = 0; i < ring.count; ++i) {
     // Sensor i points at first_angle + i 2 pi / count, counter-clockwise from the heading (robot frame).
-    const double local_angle = params.first_angle + i * 2 * M_PI / count;
-    scan.angle[static_cast<std::size_t>(i)] = wrap_angle(local_angle);
+    const double local_angle = params.first_angle + i * 2 * M_PI / ring.count;
+    ring.local_angle[static_cast<std::size_t>(i)] = local_angle;
+    ring.angle[static_cast<std::size_t>(i)] = wrap_angle(local_angle);
+  }
+  return ring;
+}
+
+ProximityScan sense_proximity(const ProximityRing& ring, const ObstacleSet& obstacles,
+                              const Eigen::Vector2d& position, double yaw, std::int32_t self) {
+  const ProximityParams& params = ring.params;
+  ProximityScan scan;
+  scan.angle = ring.angle;
+  // Every ray runs from the body surface to `range` beyond it, so it stays within `reach` of the centre:
+  // the shapes it can hit are gathered once for the 24 rays. Most robots have nothing that close, and then
+  // every reading is 0 without casting a ray (the same values the rays would give: they all miss).
+  const double reach = std::abs(params.body_radius) + std::max(0.0, params.range);
+  const NearbyObstacles nearby = obstacles.nearby(position, reach, params.height, self);
+  if (nearby.empty()) return scan;
+  for (int i = 0; i < ring.count; ++i) {
+    const double local_angle = ring.local_angle[static_cast<std::size_t>(i)];
     const Eigen::Vector2d direction(std::cos(yaw + local_angle), std::sin(yaw + local_angle));
     const Eigen::Vector2d origin = position + params.body_radius * direction;
-    const RayHit hit = obstacles.raycast_2d(origin, direction, params.range, params.height, self);
+    const RayHit hit = nearby.raycast_2d(origin, direction, params.range);
     scan.value[static_cast<std::size_t>(i)] = hit.hit ? proximity_response(params, hit.distance) : 0.0;
   }
   return scan;
+}
+
+ProximityScan sense_proximity(const ProximityParams& params, const ObstacleSet& obstacles,
+                              const Eigen::Vector2d& position, double yaw, std::int32_t self) {
+  return sense_proximity(make_proximity_ring(params), obstacles, position, yaw, self);
 }
 
 }  // namespace swarm::world

@@ -26,7 +26,20 @@ struct ProximityScan {
   std::array<double, 24> angle{};
 };
 
+// The ring's geometry, the same for every robot: computed once (World does it at construction) rather than
+// in every reading.
+struct ProximityRing {
+  ProximityParams params;
+  int count = 0;                            // params.count clamped to [0, 24]
+  std::array<double, 24> local_angle{};     // first_angle + i 2 pi / count, rad, the direction rays are cast
+  std::array<double, 24> angle{};           // the same wrapped to (-pi, pi], as ProximityScan reports it
+};
+
+ProximityRing make_proximity_ring(const ProximityParams& params);
+
 // Reads the ring of robot `self` (its own body ignored) at pose (x, y, yaw).
+ProximityScan sense_proximity(const ProximityRing& ring, const ObstacleSet& obstacles,
+                              const Eigen::Vector2d& position, double yaw, std::int32_t self);
 ProximityScan sense_proximity(const ProximityParams& params, const ObstacleSet& obstacles,
                               const Eigen::Vector2d& position, double yaw, std::int32_t self);
 

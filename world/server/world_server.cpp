@@ -1,16 +1,21 @@
 #include "world/server/world_server.hpp"
 
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <spdlog/spdlog.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -25,6 +30,7 @@ namespace swarm::world {
 namespace {
 
 namespace msg = swarm_msgs::msg;
+namespace dds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 using scenario::RobotKind;
 using scenario::TimeMode;
@@ -37,8 +43,27 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
 
 bool finite(double v) { return std::isfinite(v); }
 
+// Why a command was not taken, counted per robot (world_result.json robots[].commands_rejected_by).
+enum class Rejection { WrongRobot, NonFinite, BadMode, FutureTick, NotOwner, StaleOrDuplicate };
+constexpr const char* kRejectionNames[] = {"wrong_robot", "non_finite", "bad_mode", "future_tick", "not_owner",
+                                           "stale_or_duplicate"};
+constexpr std::size_t kRejections = std::size(kRejectionNames);
+
+// One agent per robot (docs/wire.md): the command writer whose commands are applied to a robot. The first
+// writer of a valid command claims it and keeps it while DDS reports that writer matched and alive; the world
+// names it in every readings sample, so any other agent for the robot learns it lost.
+struct Ownership {
+  bool claimed = false;
+  dds::InstanceHandle_t writer;                 // the owner's command writer
+  std::array<std::uint8_t, 12> participant{};   // its GUID prefix
+  std::uint32_t pid = 0;                        // as its commands declare it
+  std::vector<dds::InstanceHandle_t> refused;   // other writers, each reported once in the log
+};
+
 // What the world knows of one agent's commands. Guarded by Barrier::mutex.
 struct CommandSlot {
+  Ownership owner;
+  std::array<std::uint64_t, kRejections> rejected_by{};
   bool has_pending = false;        // a command newer than the last applied one is waiting
   FootBotCommandIn foot_bot;
   EyeBotCommandIn eye_bot;
@@ -48,6 +73,8 @@ struct CommandSlot {
   bool heard = false;              // at least one valid command ever
   Clock::time_point last_heard{};
   int alive_writers = 0;           // DDS liveliness of the agent's command writer
+  bool liveliness_reported = false;  // DDS has told us about the writer's liveliness at least once
+  std::optional<Clock::time_point> owing_since;  // published readings it has not answered since then
   std::uint64_t received = 0, missed = 0, rejected = 0, late = 0;
 };
 
@@ -63,8 +90,56 @@ struct Barrier {
 
 using FootBotSensorsWriter = wire::Writer<msg::FootBotSensors, msg::FootBotSensorsPubSubType>;
 using EyeBotSensorsWriter = wire::Writer<msg::EyeBotSensors, msg::EyeBotSensorsPubSubType>;
-using FootBotCommandReader = wire::Reader<msg::FootBotCommand, msg::FootBotCommandPubSubType>;
-using EyeBotCommandReader = wire::Reader<msg::EyeBotCommand, msg::EyeBotCommandPubSubType>;
+
+// A command reader that says which writer each sample came from and when a writer stops being alive or leaves:
+// wire::Reader hands over samples only, and the world must tell a robot's owner from any other writer.
+template <class Msg, class PubSubType>
+class CommandReader : private dds::DataReaderListener {
+ public:
+  using OnSample = std::function<void(const Msg&, const dds::InstanceHandle_t& writer)>;
+  using OnLiveliness = std::function<void(int alive_writers)>;
+  using OnWriterGone = std::function<void(const dds::InstanceHandle_t& writer, const char* how)>;
+
+  CommandReader(wire::Participant& participant, const std::string& topic_name, OnSample on_sample,
+                OnLiveliness on_liveliness, OnWriterGone on_writer_gone)
+      : participant_(participant),
+        on_sample_(std::move(on_sample)),
+        on_liveliness_(std::move(on_liveliness)),
+        on_writer_gone_(std::move(on_writer_gone)) {
+    reader_ = participant.create_reader(participant.topic<PubSubType>(topic_name), wire::command_reader_qos(), this);
+  }
+  ~CommandReader() override { participant_.delete_reader(reader_); }
+  CommandReader(const CommandReader&) = delete;
+  CommandReader& operator=(const CommandReader&) = delete;
+
+  int matched() const { return matched_.load(); }
+
+ private:
+  void on_data_available(dds::DataReader* reader) override {
+    Msg msg;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) on_sample_(msg, info.publication_handle);
+    }
+  }
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
+    matched_ = status.current_count;
+    if (status.current_count_change < 0) on_writer_gone_(status.last_publication_handle, "left");
+  }
+  void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& status) override {
+    on_liveliness_(status.alive_count);
+    if (status.alive_count_change < 0) on_writer_gone_(status.last_publication_handle, "lost its DDS liveliness");
+  }
+
+  wire::Participant& participant_;
+  OnSample on_sample_;
+  OnLiveliness on_liveliness_;
+  OnWriterGone on_writer_gone_;
+  dds::DataReader* reader_ = nullptr;
+  std::atomic<int> matched_{0};
+};
+using FootBotCommandReader = CommandReader<msg::FootBotCommand, msg::FootBotCommandPubSubType>;
+using EyeBotCommandReader = CommandReader<msg::EyeBotCommand, msg::EyeBotCommandPubSubType>;
 using StatusWriter = wire::Writer<msg::WorldStatus, msg::WorldStatusPubSubType>;
 
 AirframeMode to_airframe_mode(msg::FlightMode mode) {
@@ -104,6 +179,8 @@ class Server {
     const std::size_t n = world_.robot_count();
     barrier_.slots.resize(n);
     barrier_.answered_tick.assign(n, false);
+    owners_seen_.assign(n, false);
+    owners_.resize(n);
     foot_bot_writers_.resize(n);
     eye_bot_writers_.resize(n);
     foot_bot_readers_.resize(n);
@@ -115,19 +192,29 @@ class Server {
       auto on_liveliness = [this, i](int alive) {
         std::lock_guard<std::mutex> lock(barrier_.mutex);
         barrier_.slots[i].alive_writers = alive;
+        barrier_.slots[i].liveliness_reported = true;
+      };
+      auto on_writer_gone = [this, i](const dds::InstanceHandle_t& writer, const char* how) {
+        release_owner(i, writer, how);
       };
       if (world_.robot(i).kind == RobotKind::FootBot) {
         foot_bot_writers_[i] = std::make_unique<FootBotSensorsWriter>(participant_, wire::sensors_topic(id),
                                                                       wire::sensors_writer_qos());
         foot_bot_readers_[i] = std::make_unique<FootBotCommandReader>(
-            participant_, wire::command_topic(id), wire::command_reader_qos(),
-            [this, i](const msg::FootBotCommand& command) { on_foot_bot_command(i, command); }, on_liveliness);
+            participant_, wire::command_topic(id),
+            [this, i](const msg::FootBotCommand& command, const dds::InstanceHandle_t& writer) {
+              on_foot_bot_command(i, command, writer);
+            },
+            on_liveliness, on_writer_gone);
       } else {
         eye_bot_writers_[i] = std::make_unique<EyeBotSensorsWriter>(participant_, wire::sensors_topic(id),
                                                                     wire::sensors_writer_qos());
         eye_bot_readers_[i] = std::make_unique<EyeBotCommandReader>(
-            participant_, wire::command_topic(id), wire::command_reader_qos(),
-            [this, i](const msg::EyeBotCommand& command) { on_eye_bot_command(i, command); }, on_liveliness);
+            participant_, wire::command_topic(id),
+            [this, i](const msg::EyeBotCommand& command, const dds::InstanceHandle_t& writer) {
+              on_eye_bot_command(i, command, writer);
+            },
+            on_liveliness, on_writer_gone);
       }
     }
     status_writer_ = std::make_unique<StatusWriter>(participant_, wire::world_status_topic(),
@@ -233,6 +320,11 @@ class Server {
       barrier_.tick = world_.tick();
       barrier_.answered = 0;
       std::fill(barrier_.answered_tick.begin(), barrier_.answered_tick.end(), false);
+      for (std::size_t i = 0; i < owners_.size(); ++i) owners_[i] = owner_message(i);
+      const auto now = Clock::now();
+      for (auto& slot : barrier_.slots) {
+        if (!slot.owing_since) slot.owing_since = now;  // it owes an answer from now on
+      }
       // A command for this tick may have raced ahead of the reset (impossible in lockstep: agents answer
       // only the readings they got), so nothing else to carry over.
     }
@@ -251,6 +343,7 @@ class Server {
         }
         for (std::size_t g = 0; g < out.ground().size(); ++g) out.ground()[g] = static_cast<float>(senses.ground[g]);
         fill_rab(world_.rab_inbox(i), out.rab());
+        out.owner(owners_[i]);
         foot_bot_writers_[i]->write(out);
       } else {
         const EyeBotSenses& senses = world_.eye_bot_senses(i);
@@ -264,26 +357,42 @@ class Server {
         out.altitude(senses.altitude);
         out.flight_state(to_wire(senses.flight_state));
         fill_rab(world_.rab_inbox(i), out.rab());
+        out.owner(owners_[i]);
         eye_bot_writers_[i]->write(out);
       }
     }
   }
 
   // ---- commands in (DDS listener threads) ------------------------------------------------------------------
-  // Returns the slot if the command may be accepted, after the checks common to both kinds.
-  CommandSlot* admit(std::size_t i, const std::string& robot, std::uint32_t tick, bool values_finite) {
+  // Returns the slot if the command may be accepted, after the checks common to both kinds. `content` is what
+  // the kind-specific checks found wrong with the values, if anything.
+  CommandSlot* admit(std::size_t i, const dds::InstanceHandle_t& writer, const std::string& robot,
+                     std::uint32_t tick, std::uint32_t agent_pid, std::optional<Rejection> content) {
     CommandSlot& slot = barrier_.slots[i];
-    if (robot != world_.robot(i).id || !values_finite) {
+    auto reject = [&slot](Rejection why) -> CommandSlot* {
       ++slot.rejected;
+      ++slot.rejected_by[static_cast<std::size_t>(why)];
       return nullptr;
-    }
+    };
+    if (robot != world_.robot(i).id) return reject(Rejection::WrongRobot);
+    if (content) return reject(*content);
     const std::uint32_t current = barrier_.tick;
-    if (tick > current || (slot.last_tick != kNoTick && tick <= slot.last_tick)) {
-      ++slot.rejected;  // from the future, or stale / duplicate
-      return nullptr;
+    if (tick > current) return reject(Rejection::FutureTick);
+    const bool stale = slot.last_tick != kNoTick && tick <= slot.last_tick;
+    // One agent per robot: only the owner's commands count, so a second writer can neither drive the robot nor
+    // answer the lockstep barrier for it.
+    if (!slot.owner.claimed) {
+      if (stale) return reject(Rejection::StaleOrDuplicate);
+      claim_owner(i, writer, agent_pid);
+    } else if (slot.owner.writer != writer) {
+      refuse_writer(i, writer, agent_pid);
+      return reject(Rejection::NotOwner);
+    } else if (stale) {
+      return reject(Rejection::StaleOrDuplicate);
     }
     slot.heard = true;
     slot.last_heard = Clock::now();
+    slot.owing_since.reset();
     ++slot.received;
     slot.last_tick = tick;
     if (options_.mode == TimeMode::Lockstep && tick != current) {
@@ -292,6 +401,67 @@ class Server {
       return nullptr;
     }
     return &slot;
+  }
+
+  // ---- one agent per robot (listener threads, Barrier::mutex held) ------------------------------------------
+  void claim_owner(std::size_t i, const dds::InstanceHandle_t& writer, std::uint32_t pid) {
+    Ownership& owner = barrier_.slots[i].owner;
+    const bool first = !ever_owned(i);
+    owner.claimed = true;
+    owner.writer = writer;
+    owner.pid = pid;
+    const eprosima::fastrtps::rtps::GUID_t guid = eprosima::fastrtps::rtps::iHandle2GUID(writer);
+    std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), owner.participant.begin());
+    owner.refused.clear();
+    owners_seen_[i] = true;
+    if (first) {
+      spdlog::debug("{} is driven by agent pid {}", world_.robot(i).id, pid);
+      return;  // the normal start, not an event
+    }
+    spdlog::info("{} is now driven by agent pid {} (tick {})", world_.robot(i).id, pid, barrier_.tick);
+    events_.push_back({{"tick", barrier_.tick}, {"time", barrier_.tick * world_.tick_period()},
+                       {"robot", world_.robot(i).id}, {"event", "owner"}, {"pid", pid}});
+  }
+
+  void refuse_writer(std::size_t i, const dds::InstanceHandle_t& writer, std::uint32_t pid) {
+    Ownership& owner = barrier_.slots[i].owner;
+    if (std::find(owner.refused.begin(), owner.refused.end(), writer) != owner.refused.end()) return;
+    if (owner.refused.size() < 64) owner.refused.push_back(writer);  // the log stays short whatever a rogue does
+    spdlog::warn("{}: commands from a second writer (pid {}) rejected: the robot is driven by agent pid {}",
+                 world_.robot(i).id, pid, owner.pid);
+    events_.push_back({{"tick", barrier_.tick}, {"time", barrier_.tick * world_.tick_period()},
+                       {"robot", world_.robot(i).id}, {"event", "second_writer_rejected"}, {"pid", pid}});
+  }
+
+  // The owner's writer left or lost its DDS liveliness: the robot is free, and the next valid command claims it
+  // (a restarted agent, or the same one once it is alive again). A SIGKILLed agent's writer stays matched and
+  // "alive" until its participant's lease ends (docs/wire.md), so update_liveness() also frees the robot of an
+  // owner it finds dead.
+  void release_owner(std::size_t i, const dds::InstanceHandle_t& writer, const char* how) {
+    std::lock_guard<std::mutex> lock(barrier_.mutex);
+    if (barrier_.slots[i].owner.claimed && barrier_.slots[i].owner.writer == writer) release_owner_locked(i, how);
+  }
+
+  void release_owner_locked(std::size_t i, const char* how) {
+    Ownership& owner = barrier_.slots[i].owner;
+    spdlog::info("{}: its agent (pid {}) {}; the next agent to send a valid command drives it", world_.robot(i).id,
+                 owner.pid, how);
+    events_.push_back({{"tick", barrier_.tick}, {"time", barrier_.tick * world_.tick_period()},
+                       {"robot", world_.robot(i).id}, {"event", "owner_released"}, {"pid", owner.pid}});
+    owner = Ownership{};
+  }
+
+  bool ever_owned(std::size_t i) const { return owners_seen_[i]; }
+
+  // What readings and status say about the owner.
+  msg::AgentOwner owner_message(std::size_t i) const {
+    const CommandSlot& slot = barrier_.slots[i];
+    msg::AgentOwner out;
+    if (!slot.owner.claimed) return out;
+    out.participant(slot.owner.participant);
+    out.pid(slot.owner.pid);
+    out.tick(slot.last_tick == kNoTick ? 0 : slot.last_tick);
+    return out;
   }
 
   void mark_answered(std::size_t i, std::uint32_t tick) {
@@ -306,10 +476,11 @@ class Server {
     barrier_.arrived.notify_one();
   }
 
-  void on_foot_bot_command(std::size_t i, const msg::FootBotCommand& command) {
+  void on_foot_bot_command(std::size_t i, const msg::FootBotCommand& command, const dds::InstanceHandle_t& writer) {
     std::lock_guard<std::mutex> lock(barrier_.mutex);
-    const bool ok = finite(command.left_wheel_speed()) && finite(command.right_wheel_speed());
-    CommandSlot* slot = admit(i, command.robot().to_string(), command.tick(), ok);
+    std::optional<Rejection> content;
+    if (!finite(command.left_wheel_speed()) || !finite(command.right_wheel_speed())) content = Rejection::NonFinite;
+    CommandSlot* slot = admit(i, writer, command.robot().to_string(), command.tick(), command.agent_pid(), content);
     if (slot == nullptr) return;
     slot->foot_bot.wheels = WheelSpeeds{command.left_wheel_speed(), command.right_wheel_speed()};
     slot->foot_bot.rab_data = command.rab_data();
@@ -317,12 +488,16 @@ class Server {
     mark_answered(i, command.tick());
   }
 
-  void on_eye_bot_command(std::size_t i, const msg::EyeBotCommand& command) {
+  void on_eye_bot_command(std::size_t i, const msg::EyeBotCommand& command, const dds::InstanceHandle_t& writer) {
     std::lock_guard<std::mutex> lock(barrier_.mutex);
-    const bool ok = finite(command.x()) && finite(command.y()) && finite(command.z()) && finite(command.vx()) &&
-                    finite(command.vy()) && finite(command.yaw()) &&
-                    static_cast<std::uint32_t>(command.mode()) <= static_cast<std::uint32_t>(msg::LAND);
-    CommandSlot* slot = admit(i, command.robot().to_string(), command.tick(), ok);
+    std::optional<Rejection> content;
+    if (!finite(command.x()) || !finite(command.y()) || !finite(command.z()) || !finite(command.vx()) ||
+        !finite(command.vy()) || !finite(command.yaw())) {
+      content = Rejection::NonFinite;
+    } else if (static_cast<std::uint32_t>(command.mode()) > static_cast<std::uint32_t>(msg::LAND)) {
+      content = Rejection::BadMode;  // an enum on the wire is any 32-bit value
+    }
+    CommandSlot* slot = admit(i, writer, command.robot().to_string(), command.tick(), command.agent_pid(), content);
     if (slot == nullptr) return;
     AirframeSetpoint& setpoint = slot->eye_bot.setpoint;
     setpoint.mode = to_airframe_mode(command.mode());
@@ -342,9 +517,12 @@ class Server {
   }
 
   void wait_lockstep(const std::atomic<bool>& stop) {
+    // Tick 0's answers also carry each agent's discovery of the world's command reader (matching is
+    // asymmetric: the world may see an agent before that agent's writer sees the world), so tick 0 gets the
+    // start-up timeout rather than the per-tick deadline.
+    const double allowed = barrier_.tick == 0 ? options_.startup_timeout : scenario_.cosim.tick_deadline;
     const Clock::time_point deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                           std::chrono::duration<double>(scenario_.cosim.tick_deadline));
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(allowed));
     std::unique_lock<std::mutex> lock(barrier_.mutex);
     while (!stop && barrier_.answered < responsive_count()) {
       // The stop flag is set from a signal handler, which cannot notify; wake up now and then to see it.
@@ -396,25 +574,31 @@ class Server {
     }
   }
 
-  // An agent is alive while its command writer's DDS liveliness holds and it spoke within the timeout.
+  // An agent is dead when it has owed an answer for longer than the liveliness timeout (measured from the
+  // readings it did not answer, so a slow world step never counts against it), or as soon as DDS reports its
+  // command writer's liveliness lost. A command brings it back.
   void update_liveness() {
     const auto now = Clock::now();
     std::lock_guard<std::mutex> lock(barrier_.mutex);
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
       const CommandSlot& slot = barrier_.slots[i];
-      const bool quiet = !slot.heard || seconds_between(slot.last_heard, now) > scenario_.cosim.liveliness_timeout;
-      const bool alive = slot.alive_writers > 0 || !quiet;
+      const bool silent = slot.owing_since && seconds_between(*slot.owing_since, now) > scenario_.cosim.liveliness_timeout;
+      const bool lost = slot.liveliness_reported && slot.alive_writers == 0;
+      const bool alive = slot.heard && !silent && !lost;
       const bool was_alive = world_.alive(i);
+      // A dead owner cannot keep the robot from its replacement (one agent per robot, docs/wire.md).
+      if (!alive && slot.owner.claimed) release_owner_locked(i, lost ? "lost its DDS liveliness" : "stopped answering");
       if (alive == was_alive) continue;
-      if (!alive && seconds_between(start_, now) < scenario_.cosim.liveliness_timeout) continue;
+      if (!alive && !slot.heard) continue;  // not started yet: the start-up wait covers it
       world_.set_alive(i, alive);
       events_.push_back({{"tick", world_.tick()}, {"time", world_.time()}, {"robot", world_.robot(i).id},
                          {"event", alive ? "alive" : "dead"}});
       if (alive) {
         spdlog::info("{} is back (tick {})", world_.robot(i).id, world_.tick());
       } else {
-        spdlog::warn("{} is dead: no command for {:.1f} s (tick {})", world_.robot(i).id,
-                     scenario_.cosim.liveliness_timeout, world_.tick());
+        spdlog::warn("{} is dead: {} (tick {})", world_.robot(i).id,
+                     lost ? "DDS liveliness lost" : "no answer for " + std::to_string(scenario_.cosim.liveliness_timeout) + " s",
+                     world_.tick());
       }
     }
   }
@@ -460,10 +644,17 @@ class Server {
       rs.commands_received(static_cast<std::uint32_t>(slot.received));
       rs.commands_missed(static_cast<std::uint32_t>(slot.missed));
       rs.commands_rejected(static_cast<std::uint32_t>(slot.rejected));
+      rs.owner(owner_message(i));
     }
     for (std::size_t i = 0; i < world_.robot_count(); ++i) alive += world_.alive(i) ? 1 : 0;
     status.alive(alive);
     status_writer_->write(status);
+  }
+
+  static nlohmann::json rejections(const CommandSlot& slot) {
+    nlohmann::json out = nlohmann::json::object();
+    for (std::size_t r = 0; r < kRejections; ++r) out[kRejectionNames[r]] = slot.rejected_by[r];
+    return out;
   }
 
   void write_result(bool completed) {
@@ -500,7 +691,9 @@ class Server {
                         {"commands_received", slot.received},
                         {"commands_missed", slot.missed},
                         {"commands_late", slot.late},
-                        {"commands_rejected", slot.rejected}});
+                        {"commands_rejected", slot.rejected},
+                        {"commands_rejected_by", rejections(slot)},
+                        {"owner_pid", slot.owner.claimed ? slot.owner.pid : 0}});
     }
     result["robots"] = robots;
     result["events"] = events_;
@@ -518,6 +711,8 @@ class Server {
   std::vector<std::unique_ptr<EyeBotCommandReader>> eye_bot_readers_;
   std::unique_ptr<StatusWriter> status_writer_;
   std::vector<msg::FootBotSensors> foot_bot_msgs_;
+  std::vector<msg::AgentOwner> owners_;  // per robot, as the readings of the current tick name them
+  std::vector<bool> owners_seen_;        // guarded by Barrier::mutex: the robot has had an owner
   std::vector<msg::EyeBotSensors> eye_bot_msgs_;
 
   Clock::time_point start_{}, last_status_{};

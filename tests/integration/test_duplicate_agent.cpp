@@ -1,0 +1,246 @@
+// One agent per robot (docs/wire.md): a second `swarm_agent --id fb0` started by hand while the thesis
+// experiment runs must lose to the agent already driving fb0, be told so through fb0's readings, and exit with
+// kExitAnotherAgentOwnsRobot, while the run goes on undisturbed. A replacement for a killed agent, on the other
+// hand, must take fb0 over rather than mistake the dead owner for a live one.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <swarm_msgs/swarm_msgsPubSubTypes.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "idl/participant.hpp"
+#include "idl/qos.hpp"
+#include "idl/topics.hpp"
+#include "orchestrator/metrics.hpp"
+#include "orchestrator/process.hpp"
+#include "orchestrator/trajectory.hpp"
+#include "robot_agent/node/agent_node.hpp"
+#include "swarm_cli.hpp"
+
+namespace swarm::testing {
+namespace {
+
+namespace msg = swarm_msgs::msg;
+
+constexpr const char* kDuration = "600";  // simulated s: 6000 lockstep ticks, a window of several wall seconds
+constexpr std::uint32_t kTicks = 6000;
+
+// The world's status topic, per robot: waits on samples (events), never on sleeps.
+class StatusProbe {
+ public:
+  explicit StatusProbe(int domain)
+      : participant_(wire::ParticipantOptions{domain, "test_probe", true}),
+        reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
+                [this](const msg::WorldStatus& s) {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  latest_tick_ = std::max(latest_tick_, s.tick());
+                  for (const auto& r : s.robot_status()) robots_[r.robot().to_string()] = r;
+                  changed_.notify_all();
+                }) {}
+
+  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return latest_tick_ > tick; });
+  }
+  // Waits until the world names agent `pid` as the owner of `robot`.
+  bool wait_for_owner(const std::string& robot, pid_t pid, std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] {
+      auto it = robots_.find(robot);
+      return it != robots_.end() && it->second.owner().pid() == static_cast<std::uint32_t>(pid);
+    });
+  }
+  msg::RobotStatus robot(const std::string& id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return robots_[id];
+  }
+
+ private:
+  wire::Participant participant_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::uint32_t latest_tick_ = 0;
+  std::map<std::string, msg::RobotStatus> robots_;
+  wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
+};
+
+// The pid of the orchestrator's agent for `robot` (its command line holds "--id <robot>").
+pid_t agent_pid(pid_t orchestrator, const std::string& robot) {
+  for (pid_t pid : children_named(orchestrator, "swarm_agent")) {
+    const std::string cmdline = read_file("/proc/" + std::to_string(pid) + "/cmdline");
+    if (cmdline.find(std::string("--id\0", 5) + robot + std::string("\0", 1)) != std::string::npos) return pid;
+  }
+  return -1;
+}
+
+// A domain of its own per test process: fixed ids collide when two builds run the suite on one host.
+int test_domain(int offset) { return 150 + (static_cast<int>(::getpid()) * 3 + offset) % 60; }
+
+bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
+
+const nlohmann::json& robot_entry(const nlohmann::json& summary, const std::string& id) {
+  for (const auto& r : summary["robots"]) {
+    if (r["id"] == id) return r;
+  }
+  static const nlohmann::json none;
+  return none;
+}
+
+// fb0's agent as the orchestrator starts it for experiments/thesis.argos.
+std::vector<std::string> fb0_agent_argv(int domain) {
+  return {bin("swarm_agent"), "--id", "fb0", "--controller", "spring_damper_line", "--domain", std::to_string(domain),
+          "--seed", "124", "--tick-period", "0.1", "--param", "k=7", "--param", "c=1", "--param", "lambda=4",
+          "--param", "d0=1"};
+}
+
+std::size_t count_lines_with(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+void expect_finite_line(const std::string& out) {
+  const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/poses.csv");
+  ASSERT_EQ(t.ticks.back(), kTicks);
+  std::vector<Eigen::Vector2d> line;
+  for (const auto& [id, rows] : t.by_robot) {
+    for (const auto& row : rows) {
+      ASSERT_TRUE(std::isfinite(row.x) && std::isfinite(row.y) && std::isfinite(row.z) && std::isfinite(row.yaw))
+          << id << " at tick " << row.tick;
+    }
+    if (rows.back().kind == "foot-bot") line.emplace_back(rows.back().x, rows.back().y);
+  }
+  ASSERT_EQ(line.size(), 4u);
+  const orchestrator::LineMetrics lm = orchestrator::line_metrics(line, 1.0);
+  EXPECT_LT(lm.rms_distance, 0.05);
+  EXPECT_LT(lm.max_spacing_error, 0.10);
+}
+
+TEST(DuplicateAgent, SecondAgentForARobotIsToldAndExitsWhileTheFirstKeepsDriving) {
+  const std::string out = fresh_dir("duplicate");
+  const auto shm_before = shm_files();
+  const int domain = test_domain(1);
+  StatusProbe probe(domain);
+  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", kDuration, "--domain",
+                std::to_string(domain), "--quiet"},
+               out + "/swarm.log");
+  ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
+  const pid_t original = agent_pid(cli.pid(), "fb0");
+  ASSERT_GT(original, 0);
+  std::vector<pid_t> started = children_named(cli.pid(), "swarm_agent");
+  for (pid_t pid : children_named(cli.pid(), "swarm_world")) started.push_back(pid);
+  ASSERT_EQ(started.size(), 9u);
+  ASSERT_TRUE(probe.wait_for_owner("fb0", original, std::chrono::seconds(30)));
+
+  orchestrator::ProcessGroup extra;
+  const std::string log = out + "/duplicate_fb0.log";
+  const std::size_t duplicate = extra.start("fb0-duplicate", fb0_agent_argv(domain), log);
+  const pid_t duplicate_pid = extra.child(duplicate).pid;
+  ASSERT_TRUE(extra.wait(duplicate, std::chrono::seconds(60))) << "the duplicate did not exit\n" << read_file(log);
+  ASSERT_TRUE(cli.running()) << "the run ended before the duplicate was told; raise kDuration";
+  const orchestrator::ChildExit exit = *extra.child(duplicate).exit;
+  EXPECT_FALSE(exit.signaled);
+  EXPECT_EQ(exit.code, agent::kExitAnotherAgentOwnsRobot) << read_file(log);
+  const std::string duplicate_log = read_file(log);
+  EXPECT_EQ(count_lines_with(duplicate_log, "[error]"), 1u) << duplicate_log;
+  EXPECT_NE(duplicate_log.find("[error] another agent owns fb0 (pid " + std::to_string(original) + "); exiting\n"),
+            std::string::npos)
+      << duplicate_log;
+
+  // The original is still the owner, and still answering.
+  const msg::RobotStatus during = probe.robot("fb0");
+  EXPECT_EQ(during.owner().pid(), static_cast<std::uint32_t>(original));
+  EXPECT_TRUE(process_exists(original));
+  EXPECT_TRUE(probe.wait_for_tick(during.last_command_tick() + 20, std::chrono::seconds(60)));
+  EXPECT_GT(probe.robot("fb0").last_command_tick(), during.last_command_tick());
+
+  const CliResult result = cli.finish(std::chrono::seconds(300));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_TRUE(summary["completed"].get<bool>());
+  EXPECT_EQ(summary["ticks"], kTicks);
+  EXPECT_EQ(summary["messages"]["missed_commands"], 0);
+  const nlohmann::json& fb0 = robot_entry(summary, "fb0");
+  ASSERT_TRUE(fb0.is_object()) << summary.dump(2);
+  EXPECT_EQ(fb0["owner_pid"], original);
+  EXPECT_TRUE(fb0["alive"].get<bool>());
+  // One command per tick taken for fb0, the original's: the duplicate's answers to the same ticks were
+  // rejected, not counted by the barrier a second time.
+  EXPECT_EQ(fb0["commands_received"], kTicks);
+  EXPECT_EQ(fb0["commands_missed"], 0);
+  EXPECT_GE(fb0["commands_rejected_by"]["not_owner"].get<int>(), 1) << fb0;
+  EXPECT_EQ(fb0["commands_rejected"], fb0["commands_rejected_by"]["not_owner"]) << fb0;
+  bool reported = false;
+  for (const auto& e : summary["faults"]["observed"]) {
+    if (e["event"] == "second_writer_rejected" && e["robot"] == "fb0" && e["pid"] == duplicate_pid) reported = true;
+    EXPECT_NE(e["event"], "owner_released") << e;
+  }
+  EXPECT_TRUE(reported) << summary["faults"].dump(2);
+  expect_finite_line(out);
+
+  for (pid_t pid : started) EXPECT_FALSE(process_exists(pid)) << pid;
+  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+}
+
+// The owner is SIGKILLed, so its command writer is still "alive" to DDS for up to its 1 s liveliness lease, and
+// fb0's readings still name it. A replacement started at once must wait that out, then take fb0 over.
+TEST(DuplicateAgent, ReplacementOfAKilledAgentTakesTheRobotOver) {
+  const std::string out = fresh_dir("takeover");
+  const auto shm_before = shm_files();
+  const int domain = test_domain(2);
+  StatusProbe probe(domain);
+  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", kDuration, "--domain",
+                std::to_string(domain), "--quiet"},
+               out + "/swarm.log");
+  ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
+  const pid_t original = agent_pid(cli.pid(), "fb0");
+  ASSERT_GT(original, 0);
+  std::vector<pid_t> started = children_named(cli.pid(), "swarm_agent");
+  for (pid_t pid : children_named(cli.pid(), "swarm_world")) started.push_back(pid);
+  ASSERT_TRUE(probe.wait_for_owner("fb0", original, std::chrono::seconds(30)));
+
+  ASSERT_EQ(::kill(original, SIGKILL), 0);
+  ASSERT_TRUE(wait_for_exit(original, std::chrono::seconds(10)));
+  orchestrator::ProcessGroup extra;
+  const std::string log = out + "/replacement_fb0.log";
+  const std::size_t replacement = extra.start("fb0-replacement", fb0_agent_argv(domain), log);
+  const pid_t replacement_pid = extra.child(replacement).pid;
+  ASSERT_TRUE(probe.wait_for_owner("fb0", replacement_pid, std::chrono::seconds(60))) << read_file(log);
+  ASSERT_TRUE(cli.running()) << "the run ended before the replacement took over; raise kDuration";
+
+  const CliResult result = cli.finish(std::chrono::seconds(300));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  extra.poll();
+  ASSERT_TRUE(extra.child(replacement).running()) << "the replacement exited\n" << read_file(log);
+  extra.signal(replacement, SIGTERM);
+  ASSERT_TRUE(extra.wait(replacement, std::chrono::seconds(30)));
+  EXPECT_FALSE(extra.child(replacement).exit->signaled);
+  EXPECT_EQ(extra.child(replacement).exit->code, 0) << read_file(log);
+  EXPECT_EQ(read_file(log).find("[error]"), std::string::npos) << read_file(log);
+
+  const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_TRUE(summary["completed"].get<bool>());
+  EXPECT_EQ(summary["ticks"], kTicks);
+  const nlohmann::json& fb0 = robot_entry(summary, "fb0");
+  EXPECT_EQ(fb0["owner_pid"], replacement_pid);
+  EXPECT_TRUE(fb0["alive"].get<bool>());
+  bool released = false, claimed = false;
+  for (const auto& e : summary["faults"]["observed"]) {
+    if (e["robot"] != "fb0") continue;
+    if (e["event"] == "owner_released" && e["pid"] == original) released = true;
+    if (e["event"] == "owner" && e["pid"] == replacement_pid) claimed = true;
+  }
+  EXPECT_TRUE(released) << summary["faults"].dump(2);
+  EXPECT_TRUE(claimed) << summary["faults"].dump(2);
+  expect_finite_line(out);
+
+  for (pid_t pid : started) EXPECT_FALSE(process_exists(pid)) << pid;
+  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+}
+
+}  // namespace
+}  // namespace swarm::testing

@@ -1,0 +1,263 @@
+// Hostile traffic: while the thesis experiment runs, a rogue DDS participant joins its domain and publishes
+// bad commands on rt/fb0/cmd and rt/eb0/cmd. A second writer on a topic is legal DDS, so nothing stops it from
+// matching; the world must judge every sample: reject and count what is bad or not from the robot's owner,
+// keep stepping, and keep applying the real agent's commands.
+//
+// "Oversized" commands cannot be sent by a conforming writer: the types are @final and bounded (fixed arrays,
+// string<16>), and the generated types truncate a longer robot string to 16 characters before it is
+// serialised. The longest robot field that can be expressed, 16 characters that name no robot, is sent below.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <swarm_msgs/swarm_msgsPubSubTypes.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "idl/participant.hpp"
+#include "idl/qos.hpp"
+#include "idl/topics.hpp"
+#include "orchestrator/metrics.hpp"
+#include "orchestrator/trajectory.hpp"
+#include "swarm_cli.hpp"
+
+namespace swarm::testing {
+namespace {
+
+namespace msg = swarm_msgs::msg;
+namespace dds = eprosima::fastdds::dds;
+
+constexpr const char* kDuration = "600";  // simulated s, 6000 ticks: long enough a window for the rogue
+constexpr std::uint32_t kTicks = 6000;
+constexpr int kRounds = 12;  // rounds of hostile commands, one per world status
+
+// The world's status topic, per robot: waits on samples (events), never on sleeps.
+class StatusProbe {
+ public:
+  explicit StatusProbe(int domain)
+      : participant_(wire::ParticipantOptions{domain, "test_probe", true}),
+        reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
+                [this](const msg::WorldStatus& s) {
+                  std::lock_guard<std::mutex> lock(mutex_);
+                  latest_tick_ = std::max(latest_tick_, s.tick());
+                  for (const auto& r : s.robot_status()) robots_[r.robot().to_string()] = r;
+                  ++samples_;
+                  changed_.notify_all();
+                }) {}
+
+  // Waits until `done(latest tick, robots)` holds.
+  template <class Pred>
+  bool wait_until(Pred done, std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return done(latest_tick_, robots_); });
+  }
+  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
+    return wait_until([tick](std::uint32_t latest, const auto&) { return latest > tick; }, timeout);
+  }
+  // Waits for the next status sample after this call.
+  bool next(std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const std::uint64_t seen = samples_;
+    return changed_.wait_for(lock, timeout, [&] { return samples_ > seen; });
+  }
+  std::uint32_t tick() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return latest_tick_;
+  }
+
+ private:
+  wire::Participant participant_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::uint32_t latest_tick_ = 0;
+  std::uint64_t samples_ = 0;
+  std::map<std::string, msg::RobotStatus> robots_;
+  wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
+};
+
+// A command writer of the rogue, with an event for "matched the world's reader".
+template <class Msg, class PubSubType>
+class RogueWriter : private dds::DataWriterListener {
+ public:
+  RogueWriter(wire::Participant& participant, const std::string& topic) : participant_(participant) {
+    dds::DataWriterQos qos = wire::command_writer_qos();
+    // A rogue picks whatever QoS it likes. This one keeps all it writes, so that every hostile sample reaches
+    // the world and is counted; and it uses no data-sharing, so that the test owns no /dev/shm segment.
+    qos.history().depth = 64;
+    qos.resource_limits().max_samples = 64;
+    qos.resource_limits().max_samples_per_instance = 64;
+    qos.data_sharing().off();
+    writer_ = participant.create_writer(participant.topic<PubSubType>(topic), qos, this);
+  }
+  ~RogueWriter() override { participant_.delete_writer(writer_); }
+
+  bool wait_matched(std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return matched_changed_.wait_for(lock, timeout, [this] { return matched_ > 0; });
+  }
+  void write(Msg msg) { ASSERT_TRUE(writer_->write(&msg)); }
+
+ private:
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    matched_ = status.current_count;
+    matched_changed_.notify_all();
+  }
+
+  wire::Participant& participant_;
+  dds::DataWriter* writer_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable matched_changed_;
+  int matched_ = 0;
+};
+
+msg::FootBotCommand foot_bot_command(const std::string& robot, std::uint32_t tick, double left, double right) {
+  msg::FootBotCommand c;
+  c.robot(robot);
+  c.tick(tick);
+  c.left_wheel_speed(left);
+  c.right_wheel_speed(right);
+  c.agent_pid(static_cast<std::uint32_t>(::getpid()));
+  return c;
+}
+
+// The pid of the orchestrator's agent for `robot` (its command line holds "--id <robot>").
+pid_t agent_pid(pid_t orchestrator, const std::string& robot) {
+  for (pid_t pid : children_named(orchestrator, "swarm_agent")) {
+    const std::string cmdline = read_file("/proc/" + std::to_string(pid) + "/cmdline");
+    if (cmdline.find(std::string("--id\0", 5) + robot + std::string("\0", 1)) != std::string::npos) return pid;
+  }
+  return -1;
+}
+
+// A domain of its own per test process: fixed ids collide when two builds run the suite on one host.
+int test_domain(int offset) { return 150 + (static_cast<int>(::getpid()) * 3 + offset) % 60; }
+
+bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
+
+const nlohmann::json& robot_entry(const nlohmann::json& summary, const std::string& id) {
+  for (const auto& r : summary["robots"]) {
+    if (r["id"] == id) return r;
+  }
+  static const nlohmann::json none;
+  return none;
+}
+
+TEST(RoguePublisher, WorldRejectsCountsAndKeepsSteppingWhileTheRealAgentDrives) {
+  const std::string out = fresh_dir("rogue");
+  const auto shm_before = shm_files();
+  const int domain = test_domain(0);
+  StatusProbe probe(domain);
+  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", kDuration, "--domain",
+                std::to_string(domain), "--quiet"},
+               out + "/swarm.log");
+  ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
+  const pid_t fb0_agent = agent_pid(cli.pid(), "fb0");
+  ASSERT_GT(fb0_agent, 0);
+  std::vector<pid_t> started = children_named(cli.pid(), "swarm_agent");
+  for (pid_t pid : children_named(cli.pid(), "swarm_world")) started.push_back(pid);
+  ASSERT_EQ(started.size(), 9u);
+
+  std::uint32_t attack_end_tick = 0;
+  {
+    wire::Participant rogue(wire::ParticipantOptions{domain, "rogue", true});
+    RogueWriter<msg::FootBotCommand, msg::FootBotCommandPubSubType> fb0(rogue, wire::command_topic("fb0"));
+    RogueWriter<msg::EyeBotCommand, msg::EyeBotCommandPubSubType> eb0(rogue, wire::command_topic("eb0"));
+    ASSERT_TRUE(fb0.wait_matched(std::chrono::seconds(60)));
+    ASSERT_TRUE(eb0.wait_matched(std::chrono::seconds(60)));
+    ASSERT_TRUE(cli.running()) << "the run ended before the rogue matched; raise kDuration";
+
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int round = 0; round < kRounds; ++round) {
+      ASSERT_TRUE(probe.next(std::chrono::seconds(30))) << "no world status";
+      const std::uint32_t now = probe.tick();
+      fb0.write(foot_bot_command("fb0", now, nan, 1.0));                // non-finite
+      fb0.write(foot_bot_command("fb0", now, 1.0, -inf));               // non-finite
+      fb0.write(foot_bot_command("fb1", now, 5.0, -5.0));               // another robot's id
+      fb0.write(foot_bot_command("fb0_padded_to_16", now, 5.0, -5.0));  // 16 characters, names no robot
+      fb0.write(foot_bot_command("fb0", now + 1000000, 5.0, -5.0));     // far in the future
+      fb0.write(foot_bot_command("fb0", std::numeric_limits<std::uint32_t>::max(), 5.0, -5.0));
+      fb0.write(foot_bot_command("fb0", now, 10.0, -10.0));  // well-formed, but the rogue does not own fb0
+      msg::EyeBotCommand eye;
+      eye.robot("eb0");
+      eye.tick(now);
+      eye.mode(static_cast<msg::FlightMode>(7));  // no such FlightMode
+      eye.z(3.0);
+      eb0.write(eye);
+    }
+    // Every hostile sample is counted (the rogue's history keeps them all until acknowledged).
+    const std::uint32_t expected = 7 * kRounds;
+    ASSERT_TRUE(probe.wait_until(
+        [&](std::uint32_t, const auto& robots) {
+          auto fb = robots.find("fb0");
+          auto eb = robots.find("eb0");
+          return fb != robots.end() && fb->second.commands_rejected() >= expected && eb != robots.end() &&
+                 eb->second.commands_rejected() >= static_cast<std::uint32_t>(kRounds);
+        },
+        std::chrono::seconds(60)))
+        << "the world did not count the rogue's commands";
+    attack_end_tick = probe.tick();
+    // The real agent still owns fb0 and answers.
+    ASSERT_TRUE(probe.wait_until(
+        [&](std::uint32_t, const auto& robots) {
+          auto fb = robots.find("fb0");
+          return fb != robots.end() && fb->second.owner().pid() == static_cast<std::uint32_t>(fb0_agent) &&
+                 fb->second.alive() && fb->second.last_command_tick() > attack_end_tick;
+        },
+        std::chrono::seconds(60)));
+  }
+  // The world keeps stepping after the attack, to the end.
+  EXPECT_TRUE(probe.wait_for_tick(attack_end_tick + 20, std::chrono::seconds(60)));
+  const CliResult result = cli.finish(std::chrono::seconds(300));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+
+  const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_TRUE(summary["completed"].get<bool>());
+  EXPECT_EQ(summary["ticks"], kTicks);
+  EXPECT_EQ(summary["messages"]["missed_commands"], 0);
+  const nlohmann::json& fb0 = robot_entry(summary, "fb0");
+  ASSERT_TRUE(fb0.is_object()) << summary.dump(2);
+  EXPECT_GE(fb0["commands_rejected"].get<int>(), 7 * kRounds);
+  const nlohmann::json& why = fb0["commands_rejected_by"];
+  EXPECT_GE(why["non_finite"].get<int>(), 2 * kRounds) << why;
+  EXPECT_GE(why["wrong_robot"].get<int>(), 2 * kRounds) << why;
+  EXPECT_GE(why["future_tick"].get<int>(), 2 * kRounds) << why;
+  EXPECT_GE(why["not_owner"].get<int>(), kRounds) << why;
+  // The barrier took exactly one command per tick for fb0, the real agent's: the rogue's well-formed commands
+  // for the current tick neither answered it nor counted twice.
+  EXPECT_EQ(fb0["commands_received"], kTicks);
+  EXPECT_EQ(fb0["commands_missed"], 0);
+  EXPECT_EQ(fb0["owner_pid"], fb0_agent);
+  EXPECT_TRUE(fb0["alive"].get<bool>());
+  const nlohmann::json& eb0 = robot_entry(summary, "eb0");
+  EXPECT_GE(eb0["commands_rejected_by"]["bad_mode"].get<int>(), kRounds) << eb0;
+  EXPECT_EQ(eb0["commands_received"], kTicks);
+  for (const char* other : {"fb1", "fb2", "fb3", "eb1", "eb2", "eb3"}) {
+    EXPECT_EQ(robot_entry(summary, other)["commands_rejected"], 0) << other;
+  }
+
+  // fb0 was never driven by the rogue: finite poses throughout, and the line still forms.
+  const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/poses.csv");
+  ASSERT_EQ(t.ticks.back(), kTicks);
+  for (const auto& row : t.by_robot.at("fb0")) {
+    ASSERT_TRUE(std::isfinite(row.x) && std::isfinite(row.y) && std::isfinite(row.yaw)) << "tick " << row.tick;
+  }
+  std::vector<Eigen::Vector2d> line;
+  for (const auto& [id, rows] : t.by_robot) {
+    if (rows.back().kind == "foot-bot") line.emplace_back(rows.back().x, rows.back().y);
+  }
+  ASSERT_EQ(line.size(), 4u);
+  const orchestrator::LineMetrics lm = orchestrator::line_metrics(line, 1.0);
+  EXPECT_LT(lm.rms_distance, 0.05);
+  EXPECT_LT(lm.max_spacing_error, 0.10);
+
+  for (pid_t pid : started) EXPECT_FALSE(process_exists(pid)) << pid;
+  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+}
+
+}  // namespace
+}  // namespace swarm::testing

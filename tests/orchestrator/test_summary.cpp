@@ -1,0 +1,83 @@
+// summary.json from a hand-made run of the thesis scenario (synthetic_run.hpp): the keys scripts depend on,
+// and the convergence entries with their closed-form values.
+#include "orchestrator/summary.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "synthetic_run.hpp"
+
+namespace swarm::orchestrator {
+namespace {
+
+class SummaryOfSyntheticRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scenario = scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/experiments/thesis.argos");
+    const auto path = std::filesystem::temp_directory_path() / "swarm_test_summary_poses.csv";
+    testing::write_synthetic_poses(path.string());
+    trajectories = read_poses_csv(path.string());
+    world_result = {{"mode", "lockstep"}, {"completed", true}, {"ticks", 200}, {"time", 20.0},
+                    {"wall_time", 2.0}, {"real_time_factor", 10.0}, {"robot_collisions", 0}};
+  }
+  scenario::Scenario scenario;
+  Trajectories trajectories;
+  nlohmann::json world_result;
+};
+
+TEST_F(SummaryOfSyntheticRun, KeepsEveryKeyAndAddsConvergence) {
+  const nlohmann::json s = make_summary(scenario, world_result, trajectories, nlohmann::json::array());
+  for (const char* key : {"scenario", "seed", "mode", "completed", "ticks", "simulated_time", "wall_time",
+                          "real_time_factor", "robots", "formation", "messages", "robot_collisions",
+                          "profile_ms_per_tick", "faults", "processes", "foot_bot_contacts", "arena"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  const nlohmann::json& line = s["formation"]["sdl"];
+  for (const char* key : {"formation", "robots", "d0", "rms_distance_to_line", "mean_spacing", "max_spacing_error"}) {
+    EXPECT_TRUE(line.contains(key)) << key;
+  }
+  EXPECT_EQ(line["formation"], "line");
+  EXPECT_NEAR(line["convergence_time"].get<double>(), testing::kSyntheticLineConvergence, 1e-9);
+  EXPECT_NEAR(line["band_entry_time"].get<double>(), testing::kSyntheticLineBandEntry, 1e-9);
+  EXPECT_NEAR(line["overshoot"].get<double>(), 0.5 * std::exp(-3.3 / 2), 1e-5);
+  EXPECT_NEAR(line["rebound"].get<double>(), 0.0, 1e-5);
+  EXPECT_DOUBLE_EQ(line["convergence_thresholds"]["rms_distance"].get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(line["convergence_thresholds"]["max_spacing_error"].get<double>(), 0.10);
+
+  const nlohmann::json& circle = s["formation"]["ebc"];
+  for (const char* key : {"formation", "robots", "target_radius", "mean_radius", "radius_spread",
+                          "max_angular_gap_error_deg", "target_altitude", "mean_altitude", "max_altitude_error",
+                          "angular_speed"}) {
+    EXPECT_TRUE(circle.contains(key)) << key;
+  }
+  EXPECT_NEAR(circle["convergence_time"].get<double>(), testing::kSyntheticCircleConvergence, 1e-9);
+  EXPECT_NEAR(circle["angular_speed"].get<double>(), 0.2, 1e-4);
+  EXPECT_FALSE(circle.contains("overshoot"));
+  EXPECT_EQ(circle["convergence_thresholds"].size(), 4u);
+
+  EXPECT_EQ(s["foot_bot_contacts"]["collisions"], 0);
+  EXPECT_DOUBLE_EQ(s["foot_bot_contacts"]["distance"].get<double>(), 0.17);
+  ASSERT_EQ(s["arena"]["boxes"].size(), 4u);
+  EXPECT_EQ(s["arena"]["boxes"][0]["id"], "wall_north");
+  EXPECT_DOUBLE_EQ(s["arena"]["size"][0].get<double>(), 8.0);
+}
+
+TEST_F(SummaryOfSyntheticRun, NeverConvergedIsNull) {
+  // Cut the run at 2.5 s: neither group is in band at its end.
+  TimelineOptions options;
+  Trajectories early = trajectories;
+  early.ticks.resize(26);
+  early.times.resize(26);
+  for (auto& [id, rows] : early.by_robot) rows.resize(26);
+  const Timeline timeline = compute_timeline(formation_specs(scenario), early, options);
+  const nlohmann::json s = make_summary(scenario, world_result, early, nlohmann::json::array(), timeline);
+  EXPECT_TRUE(s["formation"]["sdl"]["convergence_time"].is_null());
+  EXPECT_TRUE(s["formation"]["sdl"]["band_entry_time"].is_null());
+  EXPECT_TRUE(s["formation"]["sdl"]["overshoot"].is_null());
+  EXPECT_TRUE(s["formation"]["sdl"]["rebound"].is_null());
+  EXPECT_TRUE(s["formation"]["ebc"]["convergence_time"].is_null());
+}
+
+}  // namespace
+}  // namespace swarm::orchestrator
