@@ -172,6 +172,7 @@ def write_markdown(path, command, sources, seeds, results, started, elapsed):
         lines.append("No run missed a command at the lockstep barrier: every run is its seed's deterministic run.")
     retried = [(s, r) for s in ("k7", "k15") for r in results[s] if r.get("attempts", 1) > 1]
     if retried:
+        lines.append("")
         lines.append("Rerun because a first attempt missed commands: " +
                      ", ".join(f"{s} seed {r['seed']} ({r['attempts']} attempts)" for s, r in retried) + ".")
     lines.append("")

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <string_view>
 #include <system_error>
 #include <variant>
 
@@ -100,6 +101,7 @@ constexpr std::uint64_t kMaxRobots = 10000;
 constexpr std::size_t kMaxBoxes = 1000;
 constexpr std::size_t kMaxControllers = 1000;  // each new id is compared with the earlier ones
 constexpr std::size_t kMaxAttributes = 100;    // per element; see RawTextCheck
+constexpr std::size_t kMaxParamValueLength = 1024;
 constexpr std::size_t kMaxRobotIdLength = 15;
 constexpr std::size_t kMaxOtherIdLength = 63;
 // Box tests (draws times boxes + 1) that placing every <distribute> may take: about a second. 10000 robots among
@@ -279,6 +281,7 @@ class Loader {
       if (const XMLElement* params = reader_.optional_child(*element, "params")) {
         reader_.allow_no_children(*params);  // flat key="value" pairs, validated by the controller registry
         for (const tinyxml2::XMLAttribute* a = params->FirstAttribute(); a != nullptr; a = a->Next()) {
+          check_param_value(*params, *a);
           def.params[a->Name()] = a->Value();
         }
       }
@@ -293,6 +296,24 @@ class Loader {
     if (scenario_.controllers.empty()) {
       reader_.fail(controllers, "no controller defined",
                    "at least one, e.g. <spring_damper_line id=\"sdl\"><params .../></spring_damper_line>");
+    }
+  }
+
+  // Parameter values travel verbatim to the controller registry's messages and to each agent's command line
+  // (--param name=value), so they must be one line there, and short enough for an argv entry.
+  void check_param_value(const XMLElement& params, const tinyxml2::XMLAttribute& attribute) const {
+    const std::string_view value = attribute.Value();
+    if (value.size() > kMaxParamValueLength) {
+      reader_.fail_attribute(params, attribute.Name(),
+                             "value of " + std::to_string(value.size()) + " characters " + quoted(value),
+                             "at most " + std::to_string(kMaxParamValueLength) + " characters");
+    }
+    for (const char c : value) {
+      const auto byte = static_cast<unsigned char>(c);
+      if ((byte < 0x20 && c != '\t') || byte == 0x7F) {
+        reader_.fail_attribute(params, attribute.Name(), "control character in the value " + quoted(value),
+                               "a value on one line, e.g. k=\"7\"");
+      }
     }
   }
 

@@ -1,13 +1,14 @@
 // One agent per robot (docs/wire.md): a second `swarm_agent --id fb0` started by hand while the thesis
 // experiment runs must lose to the agent already driving fb0, be told so through fb0's readings, and exit with
-// kExitAnotherAgentOwnsRobot, while the run goes on undisturbed. A replacement for a killed agent, on the other
-// hand, must take fb0 over rather than mistake the dead owner for a live one.
+// kExitAnotherAgentOwnsRobot, while the run goes on undisturbed. A replacement for a frozen agent, on the other
+// hand, must take fb0 over rather than mistake the frozen owner for a live one.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 
 #include <cmath>
 #include <condition_variable>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -186,14 +187,23 @@ TEST(DuplicateAgent, SecondAgentForARobotIsToldAndExitsWhileTheFirstKeepsDriving
   for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
 }
 
-// The owner is SIGKILLed, so its command writer is still "alive" to DDS for up to its 1 s liveliness lease, and
-// fb0's readings still name it. A replacement started at once must wait that out, then take fb0 over.
-TEST(DuplicateAgent, ReplacementOfAKilledAgentTakesTheRobotOver) {
+// The owner is frozen (SIGSTOP): fb0's readings still name it until the world finds it silent for the scenario's
+// liveliness_timeout (8 s here, so that the replacement surely hears readings naming the frozen owner). A
+// replacement started meanwhile must not take the frozen owner for a live one: it waits, then takes fb0 over.
+// When the old agent thaws, it is the one that sees a live owner, and it exits.
+TEST(DuplicateAgent, FrozenOwnerIsWaitedOutReplacedAndLosesWhenItThaws) {
   const std::string out = fresh_dir("takeover");
   const auto shm_before = shm_files();
   const int domain = test_domain(2);
+  std::string scenario = read_file(source("experiments/thesis.argos"));
+  const std::string from = "liveliness_timeout=\"1.0\"";
+  ASSERT_NE(scenario.find(from), std::string::npos);
+  scenario.replace(scenario.find(from), from.size(), "liveliness_timeout=\"8\"");
+  const std::string scenario_path = out + "/thesis_slow_liveliness.argos";
+  std::ofstream(scenario_path) << scenario;
+
   StatusProbe probe(domain);
-  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", kDuration, "--domain",
+  SwarmCli cli({"run", scenario_path, "--out", out + "/run", "--duration", "1200", "--domain",
                 std::to_string(domain), "--quiet"},
                out + "/swarm.log");
   ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
@@ -203,14 +213,26 @@ TEST(DuplicateAgent, ReplacementOfAKilledAgentTakesTheRobotOver) {
   for (pid_t pid : children_named(cli.pid(), "swarm_world")) started.push_back(pid);
   ASSERT_TRUE(probe.wait_for_owner("fb0", original, std::chrono::seconds(30)));
 
-  ASSERT_EQ(::kill(original, SIGKILL), 0);
-  ASSERT_TRUE(wait_for_exit(original, std::chrono::seconds(10)));
+  ASSERT_EQ(::kill(original, SIGSTOP), 0);
   orchestrator::ProcessGroup extra;
   const std::string log = out + "/replacement_fb0.log";
   const std::size_t replacement = extra.start("fb0-replacement", fb0_agent_argv(domain), log);
   const pid_t replacement_pid = extra.child(replacement).pid;
-  ASSERT_TRUE(probe.wait_for_owner("fb0", replacement_pid, std::chrono::seconds(60))) << read_file(log);
-  ASSERT_TRUE(cli.running()) << "the run ended before the replacement took over; raise kDuration";
+  const bool took_over = probe.wait_for_owner("fb0", replacement_pid, std::chrono::seconds(90));
+  ::kill(original, SIGCONT);
+  ASSERT_TRUE(took_over) << read_file(log);
+  ASSERT_TRUE(cli.running()) << "the run ended before the replacement took over";
+  // It heard readings naming the frozen owner, and did not give up.
+  EXPECT_NE(read_file(log).find("the world takes commands from agent pid " + std::to_string(original) +
+                                "; answering until it is seen alive"),
+            std::string::npos)
+      << read_file(log);
+  // The thawed original sees the replacement answer, and leaves.
+  ASSERT_TRUE(wait_for_exit(original, std::chrono::seconds(60))) << read_file(out + "/run/logs/fb0.log");
+  EXPECT_NE(read_file(out + "/run/logs/fb0.log")
+                .find("another agent owns fb0 (pid " + std::to_string(replacement_pid) + "); exiting"),
+            std::string::npos)
+      << read_file(out + "/run/logs/fb0.log");
 
   const CliResult result = cli.finish(std::chrono::seconds(300));
   ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -222,21 +244,28 @@ TEST(DuplicateAgent, ReplacementOfAKilledAgentTakesTheRobotOver) {
   EXPECT_EQ(extra.child(replacement).exit->code, 0) << read_file(log);
   EXPECT_EQ(read_file(log).find("[error]"), std::string::npos) << read_file(log);
 
-  const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  const auto summary = nlohmann::json::parse(read_file(out + "/run/summary.json"));
   EXPECT_TRUE(summary["completed"].get<bool>());
-  EXPECT_EQ(summary["ticks"], kTicks);
+  EXPECT_EQ(summary["ticks"], 12000);
   const nlohmann::json& fb0 = robot_entry(summary, "fb0");
   EXPECT_EQ(fb0["owner_pid"], replacement_pid);
   EXPECT_TRUE(fb0["alive"].get<bool>());
-  bool released = false, claimed = false;
+  bool released = false, claimed = false, original_exit = false;
   for (const auto& e : summary["faults"]["observed"]) {
     if (e["robot"] != "fb0") continue;
     if (e["event"] == "owner_released" && e["pid"] == original) released = true;
     if (e["event"] == "owner" && e["pid"] == replacement_pid) claimed = true;
   }
+  for (const auto& e : summary["faults"]["agent_exits"]) {
+    if (e["robot"] == "fb0" && e["pid"] == original && e["exit"] == "code 4") original_exit = true;
+  }
   EXPECT_TRUE(released) << summary["faults"].dump(2);
   EXPECT_TRUE(claimed) << summary["faults"].dump(2);
-  expect_finite_line(out);
+  EXPECT_TRUE(original_exit) << summary["faults"].dump(2);
+  const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/run/poses.csv");
+  for (const auto& row : t.by_robot.at("fb0")) {
+    ASSERT_TRUE(std::isfinite(row.x) && std::isfinite(row.y) && std::isfinite(row.yaw)) << "tick " << row.tick;
+  }
 
   for (pid_t pid : started) EXPECT_FALSE(process_exists(pid)) << pid;
   for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;

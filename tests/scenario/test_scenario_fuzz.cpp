@@ -107,6 +107,14 @@ std::string broken_promise(const Scenario& s) {
   for (const ControllerDef& c : s.controllers) {
     if (c.id.empty() || !controller_ids.insert(c.id).second) return "controller id empty or duplicate: " + c.id;
     if (c.name.empty()) return "controller without a name";
+    // Values reach error messages and agents' command lines verbatim: one line, and argv-sized.
+    for (const auto& [name, value] : c.params) {
+      if (value.size() > 1024) return "parameter " + name + " longer than 1024 characters";
+      for (char ch : value) {
+        const auto byte = static_cast<unsigned char>(ch);
+        if ((byte < 0x20 && ch != '\t') || byte == 0x7F) return "control character in parameter " + name;
+      }
+    }
   }
   const ArenaDef& a = s.arena;
   if (!finite(a.size) || (a.size.array() <= 0).any() || (a.size.array() > 10000).any()) return "arena size";

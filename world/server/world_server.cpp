@@ -50,8 +50,8 @@ constexpr const char* kRejectionNames[] = {"wrong_robot", "non_finite", "bad_mod
 constexpr std::size_t kRejections = std::size(kRejectionNames);
 
 // One agent per robot (docs/wire.md): the command writer whose commands are applied to a robot. The first
-// writer of a valid command claims it and keeps it while DDS reports that writer matched and alive; the world
-// names it in every readings sample, so any other agent for the robot learns it lost.
+// writer of a valid command claims it and keeps it until it leaves, loses its DDS liveliness or is found dead
+// (update_liveness); the world names it in every readings sample, so any other agent for the robot learns it lost.
 struct Ownership {
   bool claimed = false;
   dds::InstanceHandle_t writer;                 // the owner's command writer
@@ -426,7 +426,8 @@ class Server {
   void refuse_writer(std::size_t i, const dds::InstanceHandle_t& writer, std::uint32_t pid) {
     Ownership& owner = barrier_.slots[i].owner;
     if (std::find(owner.refused.begin(), owner.refused.end(), writer) != owner.refused.end()) return;
-    if (owner.refused.size() < 64) owner.refused.push_back(writer);  // the log stays short whatever a rogue does
+    if (owner.refused.size() == 64) return;  // still counted; the log stays short whatever a rogue does
+    owner.refused.push_back(writer);
     spdlog::warn("{}: commands from a second writer (pid {}) rejected: the robot is driven by agent pid {}",
                  world_.robot(i).id, pid, owner.pid);
     events_.push_back({{"tick", barrier_.tick}, {"time", barrier_.tick * world_.tick_period()},
