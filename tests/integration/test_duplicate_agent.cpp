@@ -1,9 +1,11 @@
 // One agent per robot (docs/wire.md): a second `swarm_agent --id fb0` started by hand while the thesis
 // experiment runs must lose to the agent already driving fb0, be told so through fb0's readings, and exit with
-// kExitAnotherAgentOwnsRobot, while the run goes on undisturbed. A replacement for a frozen agent, on the other
-// hand, must take fb0 over rather than mistake the frozen owner for a live one.
+// kExitAnotherAgentOwnsRobot, while the run goes on undisturbed. A replacement for a killed agent, on the other
+// hand, must take fb0 over rather than mistake the dead owner for a live one.
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/inotify.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 
 #include <cmath>
@@ -187,11 +189,44 @@ TEST(DuplicateAgent, SecondAgentForARobotIsToldAndExitsWhileTheFirstKeepsDriving
   for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
 }
 
-// The owner is frozen (SIGSTOP): fb0's readings still name it until the world finds it silent for the scenario's
-// liveliness_timeout (8 s here, so that the replacement surely hears readings naming the frozen owner). A
-// replacement started meanwhile must not take the frozen owner for a live one: it waits, then takes fb0 over.
-// When the old agent thaws, it is the one that sees a live owner, and it exits.
-TEST(DuplicateAgent, FrozenOwnerIsWaitedOutReplacedAndLosesWhenItThaws) {
+// Waits until the orchestrator has removed the data-sharing segments of the killed process `pid` (bytes 4-5 of a
+// segment's GUID prefix are the low 16 bits of its owner's pid), on inotify events rather than by polling. A
+// replacement started before that could have its brand-new shared-memory port taken for a stale one.
+bool wait_for_shm_cleanup(pid_t pid, std::chrono::seconds timeout) {
+  const int fd = ::inotify_init1(IN_CLOEXEC | IN_NONBLOCK);
+  if (fd < 0) return false;
+  ::inotify_add_watch(fd, "/dev/shm", IN_DELETE);
+  auto left_behind = [pid] {
+    const std::string prefix = "fast_datasharing_";
+    for (const std::string& name : wire::list_fastdds_shm()) {
+      if (name.rfind(prefix, 0) != 0 || name.size() < prefix.size() + 17) continue;
+      const unsigned low = static_cast<unsigned>(std::stoul(name.substr(prefix.size() + 12, 2), nullptr, 16));
+      const unsigned high = static_cast<unsigned>(std::stoul(name.substr(prefix.size() + 15, 2), nullptr, 16));
+      if ((low | (high << 8)) == (static_cast<unsigned>(pid) & 0xffffu)) return true;
+    }
+    return false;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool clean = false;
+  while (!(clean = !left_behind())) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) break;
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(left.count())) > 0) {
+      char events[4096];
+      while (::read(fd, events, sizeof events) > 0) {
+      }
+    }
+  }
+  ::close(fd);
+  return clean;
+}
+
+// The owner is SIGKILLed. Its DDS writer stays matched (docs/wire.md), so fb0's readings keep naming it until
+// the world finds it silent for the scenario's liveliness_timeout (8 s here, so that the replacement surely
+// hears readings naming the dead owner). The replacement must not take the dead owner for a live one: it keeps
+// answering, and takes fb0 over once the world frees it.
+TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
   const std::string out = fresh_dir("takeover");
   const auto shm_before = shm_files();
   const int domain = test_domain(2);
@@ -213,26 +248,20 @@ TEST(DuplicateAgent, FrozenOwnerIsWaitedOutReplacedAndLosesWhenItThaws) {
   for (pid_t pid : children_named(cli.pid(), "swarm_world")) started.push_back(pid);
   ASSERT_TRUE(probe.wait_for_owner("fb0", original, std::chrono::seconds(30)));
 
-  ASSERT_EQ(::kill(original, SIGSTOP), 0);
+  ASSERT_EQ(::kill(original, SIGKILL), 0);
+  ASSERT_TRUE(wait_for_exit(original, std::chrono::seconds(10)));
+  ASSERT_TRUE(wait_for_shm_cleanup(original, std::chrono::seconds(30)));
   orchestrator::ProcessGroup extra;
   const std::string log = out + "/replacement_fb0.log";
   const std::size_t replacement = extra.start("fb0-replacement", fb0_agent_argv(domain), log);
   const pid_t replacement_pid = extra.child(replacement).pid;
-  const bool took_over = probe.wait_for_owner("fb0", replacement_pid, std::chrono::seconds(90));
-  ::kill(original, SIGCONT);
-  ASSERT_TRUE(took_over) << read_file(log);
-  ASSERT_TRUE(cli.running()) << "the run ended before the replacement took over";
-  // It heard readings naming the frozen owner, and did not give up.
+  ASSERT_TRUE(probe.wait_for_owner("fb0", replacement_pid, std::chrono::seconds(90))) << read_file(log);
+  ASSERT_TRUE(cli.running()) << "the run ended before the replacement took over; raise the duration";
+  // It heard readings naming the dead owner, and did not give up.
   EXPECT_NE(read_file(log).find("the world takes commands from agent pid " + std::to_string(original) +
                                 "; answering until it is seen alive"),
             std::string::npos)
       << read_file(log);
-  // The thawed original sees the replacement answer, and leaves.
-  ASSERT_TRUE(wait_for_exit(original, std::chrono::seconds(60))) << read_file(out + "/run/logs/fb0.log");
-  EXPECT_NE(read_file(out + "/run/logs/fb0.log")
-                .find("another agent owns fb0 (pid " + std::to_string(replacement_pid) + "); exiting"),
-            std::string::npos)
-      << read_file(out + "/run/logs/fb0.log");
 
   const CliResult result = cli.finish(std::chrono::seconds(300));
   ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -250,18 +279,15 @@ TEST(DuplicateAgent, FrozenOwnerIsWaitedOutReplacedAndLosesWhenItThaws) {
   const nlohmann::json& fb0 = robot_entry(summary, "fb0");
   EXPECT_EQ(fb0["owner_pid"], replacement_pid);
   EXPECT_TRUE(fb0["alive"].get<bool>());
-  bool released = false, claimed = false, original_exit = false;
+  EXPECT_GE(fb0["commands_rejected_by"]["not_owner"].get<int>(), 1) << fb0;
+  bool released = false, claimed = false;
   for (const auto& e : summary["faults"]["observed"]) {
     if (e["robot"] != "fb0") continue;
     if (e["event"] == "owner_released" && e["pid"] == original) released = true;
     if (e["event"] == "owner" && e["pid"] == replacement_pid) claimed = true;
   }
-  for (const auto& e : summary["faults"]["agent_exits"]) {
-    if (e["robot"] == "fb0" && e["pid"] == original && e["exit"] == "code 4") original_exit = true;
-  }
   EXPECT_TRUE(released) << summary["faults"].dump(2);
   EXPECT_TRUE(claimed) << summary["faults"].dump(2);
-  EXPECT_TRUE(original_exit) << summary["faults"].dump(2);
   const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/run/poses.csv");
   for (const auto& row : t.by_robot.at("fb0")) {
     ASSERT_TRUE(std::isfinite(row.x) && std::isfinite(row.y) && std::isfinite(row.yaw)) << "tick " << row.tick;

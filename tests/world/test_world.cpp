@@ -361,13 +361,14 @@ TEST(WorldFastPaths, SegmentFanAnswersLikeSegmentBlockedInACrowd) {
   expect_fan_answers_like_segment_blocked(1.5, 2025);
 }
 
-TEST(WorldFastPaths, NearbyObstaclesAnswerLikeRaycast) {
-  std::mt19937_64 rng(77);
+// half_size 6: a few shapes around a point; half_size 0.6: hundreds, more than NearbyObstacles holds.
+void expect_nearby_answers_like_raycast(double half_size, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0, 1), angle(-M_PI, M_PI);
-  const ObstacleSet set = random_obstacles(rng, 600);
+  const ObstacleSet set = random_obstacles(rng, 600, half_size);
   int hits = 0;
   for (int p = 0; p < 2000; ++p) {
-    const Eigen::Vector2d center(-6 + 12 * unit(rng), -6 + 12 * unit(rng));
+    const Eigen::Vector2d center(half_size * (2 * unit(rng) - 1), half_size * (2 * unit(rng) - 1));
     const double z = unit(rng) < 0.8 ? 0.05 : 3 * unit(rng);
     const std::int32_t self = static_cast<std::int32_t>(rng() % 600);
     const double reach = 0.185;  // body radius + range, as the proximity ring casts
@@ -389,6 +390,10 @@ TEST(WorldFastPaths, NearbyObstaclesAnswerLikeRaycast) {
   }
   EXPECT_GT(hits, 500);
 }
+
+TEST(WorldFastPaths, NearbyObstaclesAnswerLikeRaycast) { expect_nearby_answers_like_raycast(6, 77); }
+
+TEST(WorldFastPaths, NearbyObstaclesAnswerLikeRaycastInACrowd) { expect_nearby_answers_like_raycast(0.6, 78); }
 
 }  // namespace
 }  // namespace swarm::world

@@ -72,7 +72,7 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
     width = static_cast<long>(std::floor((hi.x() - lo.x()) / cell)) + 1;
     height = static_cast<long>(std::floor((hi.y() - lo.y()) / cell)) + 1;
     cell_start_.assign(static_cast<std::size_t>(width * height) + 1, 0);
-    cell_items_.clear();
+    cell_emitters_.clear();
     std::size_t emitters = 0;
     for (const RabDevice& d : devices) {
       if (!d.emitting || !(d.range > 0)) continue;
@@ -80,13 +80,14 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
       ++emitters;
     }
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-    cell_items_.resize(emitters);
+    cell_emitters_.resize(emitters);
     std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t j = 0; j < count; ++j) {
       const RabDevice& d = devices[j];
       if (!d.emitting || !(d.range > 0)) continue;
       // Filled in index order, so each cell's list is sorted by sender index.
-      cell_items_[static_cast<std::size_t>(fill[cell_of(d.position)]++)] = static_cast<std::int32_t>(j);
+      cell_emitters_[static_cast<std::size_t>(fill[cell_of(d.position)]++)] = {d.position, d.range,
+                                                                                static_cast<std::int32_t>(j)};
     }
     // Receivers in the order of their cells (index order within a cell), so that receivers handled one after
     // the other look at the same neighbourhood and find its devices and bodies in cache. Only the order of
@@ -138,15 +139,14 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
         fan.gather_region(obstacles, cell_lo - around, cell_lo + Eigen::Vector2d::Constant(cell) + around);
       }
       candidates.clear();
-      auto consider = [&](std::int32_t j) {
+      auto consider = [&](std::int32_t j, const Eigen::Vector3d& position, double emitter_range) {
         if (static_cast<std::size_t>(j) == i) return;
-        const RabDevice& emitter = devices[static_cast<std::size_t>(j)];
-        const double range_squared = (emitter.position - receiver.position).squaredNorm();
+        const double range_squared = (position - receiver.position).squaredNorm();
         // Far beyond the range (by more than any rounding): out, without the square root. Otherwise the
         // exact test below decides, on the same numbers as ever.
-        if (range_squared > emitter.range * emitter.range * (1 + 1e-9)) return;
+        if (range_squared > emitter_range * emitter_range * (1 + 1e-9)) return;
         const double range = std::sqrt(range_squared);  // = .norm()
-        if (range > emitter.range) return;  // ARGoS: the emitter's range decides
+        if (range > emitter_range) return;  // ARGoS: the emitter's range decides
         candidates.push_back({j, range});
       };
       if (grid) {
@@ -156,7 +156,8 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
           for (long x = std::max(0L, cx - 1); x <= std::min(width - 1, cx + 1); ++x) {
             const std::size_t c = static_cast<std::size_t>(y * width + x);
             for (std::int32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
-              consider(cell_items_[static_cast<std::size_t>(e)]);
+              const EmitterEntry& emitter = cell_emitters_[static_cast<std::size_t>(e)];
+              consider(emitter.device, emitter.position, emitter.range);
             }
           }
         }
@@ -166,7 +167,9 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
                   [](const Candidate& a, const Candidate& b) { return a.sender < b.sender; });
       } else {
         for (std::size_t j = 0; j < count; ++j) {
-          if (devices[j].emitting && devices[j].range > 0) consider(static_cast<std::int32_t>(j));
+          if (devices[j].emitting && devices[j].range > 0) {
+            consider(static_cast<std::int32_t>(j), devices[j].position, devices[j].range);
+          }
         }
       }
       if (params_.check_occlusions && !candidates.empty()) {
@@ -207,58 +210,61 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
       RabPacketOut packet;
       double true_range;
     };
-    std::vector<Received> received;
+    std::vector<double> true_ranges;  // of the packets kept so far, for the nearest-first bound
+    std::vector<Received> received;   // scratch of the bound
     std::uint64_t part_dropped = 0, part_delivered = 0, part_truncated = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const RabDevice& receiver = devices[i];
       std::vector<RabPacketOut>& packets = inbox[i];
       if (packets.empty()) continue;
-      received.clear();
+      true_ranges.clear();
       const double cos_yaw = std::cos(receiver.yaw), sin_yaw = std::sin(receiver.yaw);
-      for (const RabPacketOut& visible : packets) {
+      // Completed in place: packets[kept] is written after packets[k >= kept] was read.
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < packets.size(); ++k) {
         if (params_.packet_drop_prob > 0 && portable_uniform(rng_) < params_.packet_drop_prob) {
           ++part_dropped;
           continue;
         }
-        const RabDevice& emitter = devices[static_cast<std::size_t>(visible.sender)];
+        RabPacketOut packet = packets[k];  // sender and true range, from pass 1
+        const RabDevice& emitter = devices[static_cast<std::size_t>(packet.sender)];
         const Eigen::Vector3d offset = emitter.position - receiver.position;
-        const double range = visible.range;
+        const double range = packet.range;
         // Rotate the offset into the receiver frame (by -yaw): bearing counter-clockwise from its heading.
         const double local_x = cos_yaw * offset.x() + sin_yaw * offset.y();
         const double local_y = -sin_yaw * offset.x() + cos_yaw * offset.y();
-        Received r;
-        r.true_range = range;
-        r.packet.sender = visible.sender;
-        r.packet.range = range;
-        r.packet.horizontal_bearing = wrap_angle(std::atan2(local_y, local_x));
+        packet.horizontal_bearing = wrap_angle(std::atan2(local_y, local_x));
         // Elevation atan2(dz, horizontal distance); for dz = +-0 (two devices at one height, every pair of
         // foot-bots) that is dz itself, without the hypot and the atan2.
-        r.packet.vertical_bearing =
+        packet.vertical_bearing =
             offset.z() == 0 ? offset.z() : std::atan2(offset.z(), std::hypot(offset.x(), offset.y()));
-        r.packet.payload = emitter.payload;
+        packet.payload = emitter.payload;
         if (params_.noise_std_dev > 0) {
           const double bearing_std_dev = params_.noise_std_dev / std::max(range, kMinBearingNoiseRange);
-          r.packet.range = std::max(0.0, range + params_.noise_std_dev * portable_normal(rng_));
-          r.packet.horizontal_bearing =
-              wrap_angle(r.packet.horizontal_bearing + bearing_std_dev * portable_normal(rng_));
-          r.packet.vertical_bearing = std::clamp(r.packet.vertical_bearing + bearing_std_dev * portable_normal(rng_),
-                                                 -M_PI / 2, M_PI / 2);
+          packet.range = std::max(0.0, range + params_.noise_std_dev * portable_normal(rng_));
+          packet.horizontal_bearing = wrap_angle(packet.horizontal_bearing + bearing_std_dev * portable_normal(rng_));
+          packet.vertical_bearing =
+              std::clamp(packet.vertical_bearing + bearing_std_dev * portable_normal(rng_), -M_PI / 2, M_PI / 2);
         }
-        received.push_back(r);
+        packets[kept++] = packet;
+        true_ranges.push_back(range);
       }
+      packets.resize(kept);
 
-      if (received.size() > params_.max_packets_per_receiver) {
+      if (packets.size() > params_.max_packets_per_receiver) {
         // Keep the nearest (true range; ties by sender index), then restore the sender order.
+        received.clear();
+        for (std::size_t k = 0; k < packets.size(); ++k) received.push_back({packets[k], true_ranges[k]});
         std::stable_sort(received.begin(), received.end(),
                          [](const Received& a, const Received& b) { return a.true_range < b.true_range; });
         part_truncated += received.size() - params_.max_packets_per_receiver;
         received.resize(params_.max_packets_per_receiver);
         std::sort(received.begin(), received.end(),
                   [](const Received& a, const Received& b) { return a.packet.sender < b.packet.sender; });
+        packets.clear();
+        for (const Received& r : received) packets.push_back(r.packet);
       }
-      part_delivered += received.size();
-      packets.clear();
-      for (const Received& r : received) packets.push_back(r.packet);
+      part_delivered += packets.size();
     }
     dropped += part_dropped;
     delivered += part_delivered;

@@ -80,7 +80,15 @@ class RabMedium {
   RabMediumParams params_;
   std::mt19937_64 rng_;
   RabStats stats_;
-  std::vector<std::int32_t> cell_start_, cell_items_;  // reused grid storage
+  // The emitters' grid (CSR), reused. An entry copies what the range test needs, so that the receivers
+  // scanning a cell read it in sequence instead of the devices at random.
+  struct EmitterEntry {
+    Eigen::Vector3d position;
+    double range;
+    std::int32_t device;
+  };
+  std::vector<std::int32_t> cell_start_;
+  std::vector<EmitterEntry> cell_emitters_;
   std::vector<std::int32_t> receiver_order_;           // receivers grouped by grid cell, reused
   std::vector<std::size_t> receiver_cell_;
   std::vector<std::int32_t> receiver_start_;

@@ -86,6 +86,7 @@ struct Barrier {
   int answered = 0;                // responsive agents that answered `tick`
   std::vector<CommandSlot> slots;
   std::vector<bool> answered_tick;
+  bool closed = false;             // the run is over: commands and writers coming and going change nothing
 };
 
 using FootBotSensorsWriter = wire::Writer<msg::FootBotSensors, msg::FootBotSensorsPubSubType>;
@@ -261,6 +262,10 @@ class Server {
       if (world_.tick() % static_cast<std::uint32_t>(scenario_.cosim.log_every) == 0) poses.append(world_);
       maybe_publish_status(false);
     }
+    {
+      std::lock_guard<std::mutex> lock(barrier_.mutex);
+      barrier_.closed = true;  // agents leave from now on; that is the end of the run, not an event in it
+    }
     poses.flush();
     wall_seconds_ = seconds_between(start_, Clock::now());
     maybe_publish_status(true);
@@ -368,6 +373,7 @@ class Server {
   // the kind-specific checks found wrong with the values, if anything.
   CommandSlot* admit(std::size_t i, const dds::InstanceHandle_t& writer, const std::string& robot,
                      std::uint32_t tick, std::uint32_t agent_pid, std::optional<Rejection> content) {
+    if (barrier_.closed) return nullptr;
     CommandSlot& slot = barrier_.slots[i];
     auto reject = [&slot](Rejection why) -> CommandSlot* {
       ++slot.rejected;
@@ -440,6 +446,7 @@ class Server {
   // owner it finds dead.
   void release_owner(std::size_t i, const dds::InstanceHandle_t& writer, const char* how) {
     std::lock_guard<std::mutex> lock(barrier_.mutex);
+    if (barrier_.closed) return;
     if (barrier_.slots[i].owner.claimed && barrier_.slots[i].owner.writer == writer) release_owner_locked(i, how);
   }
 
@@ -705,6 +712,10 @@ class Server {
   ServerOptions options_;
   World world_;
   Barrier barrier_;                // outlives the readers whose listeners fill it
+  // Also filled by the listeners (under Barrier::mutex), so also declared before the readers: agents leaving at
+  // shutdown still call them while the readers are being destroyed.
+  std::vector<bool> owners_seen_;  // the robot has had an owner
+  nlohmann::json events_ = nlohmann::json::array();
   wire::Participant participant_;  // declared before the readers and writers it owns
   std::vector<std::unique_ptr<FootBotSensorsWriter>> foot_bot_writers_;
   std::vector<std::unique_ptr<EyeBotSensorsWriter>> eye_bot_writers_;
@@ -713,7 +724,6 @@ class Server {
   std::unique_ptr<StatusWriter> status_writer_;
   std::vector<msg::FootBotSensors> foot_bot_msgs_;
   std::vector<msg::AgentOwner> owners_;  // per robot, as the readings of the current tick name them
-  std::vector<bool> owners_seen_;        // guarded by Barrier::mutex: the robot has had an owner
   std::vector<msg::EyeBotSensors> eye_bot_msgs_;
 
   Clock::time_point start_{}, last_status_{};
@@ -723,7 +733,6 @@ class Server {
   std::uint64_t missed_total_ = 0;
   StepProfile profile_sum_;
   std::uint64_t profiled_ticks_ = 0;
-  nlohmann::json events_ = nlohmann::json::array();
 };
 
 }  // namespace
