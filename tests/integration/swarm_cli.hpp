@@ -8,7 +8,9 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -90,7 +92,7 @@ inline CliResult run_swarm(const std::vector<std::string>& args, const std::stri
   return cli.finish(timeout);
 }
 
-// Waits for the world's status topic to report a tick past `tick` (an event, not a sleep).
+// The world's status topic, overall and per robot: tests wait on its samples (events), never on sleeps.
 class StatusProbe {
  public:
   explicit StatusProbe(int domain)
@@ -100,15 +102,46 @@ class StatusProbe {
                   std::lock_guard<std::mutex> lock(mutex_);
                   latest_tick_ = std::max(latest_tick_, s.tick());
                   alive_ = s.alive();
+                  for (const auto& r : s.robot_status()) robots_[r.robot().to_string()] = r;
+                  ++samples_;
                   changed_.notify_all();
                 }) {}
-  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
+
+  // Waits until `done(latest tick, robots)` holds.
+  template <class Pred>
+  bool wait_until(Pred done, std::chrono::seconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return latest_tick_ > tick; });
+    return changed_.wait_for(lock, timeout, [&] { return done(latest_tick_, robots_); });
+  }
+  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
+    return wait_until([tick](std::uint32_t latest, const auto&) { return latest > tick; }, timeout);
+  }
+  // Waits until the world names agent `pid` as the owner of `robot`.
+  bool wait_for_owner(const std::string& robot, pid_t pid, std::chrono::seconds timeout) {
+    return wait_until(
+        [&](std::uint32_t, const std::map<std::string, msg::RobotStatus>& robots) {
+          auto it = robots.find(robot);
+          return it != robots.end() && it->second.owner().pid() == static_cast<std::uint32_t>(pid);
+        },
+        timeout);
+  }
+  // Waits for the next status sample after this call.
+  bool next(std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const std::uint64_t seen = samples_;
+    return changed_.wait_for(lock, timeout, [&] { return samples_ > seen; });
+  }
+  std::uint32_t tick() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return latest_tick_;
   }
   std::uint32_t alive() {
     std::lock_guard<std::mutex> lock(mutex_);
     return alive_;
+  }
+  msg::RobotStatus robot(const std::string& id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return robots_[id];
   }
 
  private:
@@ -117,8 +150,12 @@ class StatusProbe {
   std::condition_variable changed_;
   std::uint32_t latest_tick_ = 0;
   std::uint32_t alive_ = 0;
+  std::uint64_t samples_ = 0;
+  std::map<std::string, msg::RobotStatus> robots_;
   wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
 };
+
+inline bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
 
 // Pids of the running processes called `comm` (as in /proc/<pid>/comm) whose parent is `parent`.
 inline std::vector<pid_t> children_named(pid_t parent, const std::string& comm) {
@@ -154,6 +191,24 @@ inline bool wait_for_exit(pid_t pid, std::chrono::milliseconds timeout) {
   const int ready = ::poll(&p, 1, static_cast<int>(timeout.count()));
   ::close(fd);
   return ready > 0;
+}
+
+// The pid of the orchestrator's agent for `robot` (its command line holds "--id <robot>").
+inline pid_t agent_pid(pid_t orchestrator, const std::string& robot) {
+  for (pid_t pid : children_named(orchestrator, "swarm_agent")) {
+    const std::string cmdline = read_file("/proc/" + std::to_string(pid) + "/cmdline");
+    if (cmdline.find(std::string("--id\0", 5) + robot + std::string("\0", 1)) != std::string::npos) return pid;
+  }
+  return -1;
+}
+
+// The entry of robot `id` in summary.json's "robots", or null.
+inline const nlohmann::json& robot_entry(const nlohmann::json& summary, const std::string& id) {
+  for (const auto& r : summary["robots"]) {
+    if (r["id"] == id) return r;
+  }
+  static const nlohmann::json none;
+  return none;
 }
 
 // Fast DDS shared-memory files currently in /dev/shm.

@@ -32,67 +32,6 @@ namespace msg = swarm_msgs::msg;
 constexpr const char* kDuration = "600";  // simulated s: 6000 lockstep ticks, a window of several wall seconds
 constexpr std::uint32_t kTicks = 6000;
 
-// The world's status topic, per robot: waits on samples (events), never on sleeps.
-class StatusProbe {
- public:
-  explicit StatusProbe(int domain)
-      : participant_(wire::ParticipantOptions{domain, "test_probe", true}),
-        reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
-                [this](const msg::WorldStatus& s) {
-                  std::lock_guard<std::mutex> lock(mutex_);
-                  latest_tick_ = std::max(latest_tick_, s.tick());
-                  for (const auto& r : s.robot_status()) robots_[r.robot().to_string()] = r;
-                  changed_.notify_all();
-                }) {}
-
-  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return latest_tick_ > tick; });
-  }
-  // Waits until the world names agent `pid` as the owner of `robot`.
-  bool wait_for_owner(const std::string& robot, pid_t pid, std::chrono::seconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] {
-      auto it = robots_.find(robot);
-      return it != robots_.end() && it->second.owner().pid() == static_cast<std::uint32_t>(pid);
-    });
-  }
-  msg::RobotStatus robot(const std::string& id) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return robots_[id];
-  }
-
- private:
-  wire::Participant participant_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::uint32_t latest_tick_ = 0;
-  std::map<std::string, msg::RobotStatus> robots_;
-  wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
-};
-
-// The pid of the orchestrator's agent for `robot` (its command line holds "--id <robot>").
-pid_t agent_pid(pid_t orchestrator, const std::string& robot) {
-  for (pid_t pid : children_named(orchestrator, "swarm_agent")) {
-    const std::string cmdline = read_file("/proc/" + std::to_string(pid) + "/cmdline");
-    if (cmdline.find(std::string("--id\0", 5) + robot + std::string("\0", 1)) != std::string::npos) return pid;
-  }
-  return -1;
-}
-
-// A domain of its own per test process: fixed ids collide when two builds run the suite on one host.
-int test_domain(int offset) { return 150 + (static_cast<int>(::getpid()) * 3 + offset) % 60; }
-
-bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
-
-const nlohmann::json& robot_entry(const nlohmann::json& summary, const std::string& id) {
-  for (const auto& r : summary["robots"]) {
-    if (r["id"] == id) return r;
-  }
-  static const nlohmann::json none;
-  return none;
-}
-
 // fb0's agent as the orchestrator starts it for experiments/thesis.argos.
 std::vector<std::string> fb0_agent_argv(int domain) {
   return {bin("swarm_agent"), "--id", "fb0", "--controller", "spring_damper_line", "--domain", std::to_string(domain),

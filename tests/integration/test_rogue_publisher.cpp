@@ -34,50 +34,6 @@ constexpr const char* kDuration = "600";  // simulated s, 6000 ticks: long enoug
 constexpr std::uint32_t kTicks = 6000;
 constexpr int kRounds = 12;  // rounds of hostile commands, one per world status
 
-// The world's status topic, per robot: waits on samples (events), never on sleeps.
-class StatusProbe {
- public:
-  explicit StatusProbe(int domain)
-      : participant_(wire::ParticipantOptions{domain, "test_probe", true}),
-        reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
-                [this](const msg::WorldStatus& s) {
-                  std::lock_guard<std::mutex> lock(mutex_);
-                  latest_tick_ = std::max(latest_tick_, s.tick());
-                  for (const auto& r : s.robot_status()) robots_[r.robot().to_string()] = r;
-                  ++samples_;
-                  changed_.notify_all();
-                }) {}
-
-  // Waits until `done(latest tick, robots)` holds.
-  template <class Pred>
-  bool wait_until(Pred done, std::chrono::seconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return done(latest_tick_, robots_); });
-  }
-  bool wait_for_tick(std::uint32_t tick, std::chrono::seconds timeout) {
-    return wait_until([tick](std::uint32_t latest, const auto&) { return latest > tick; }, timeout);
-  }
-  // Waits for the next status sample after this call.
-  bool next(std::chrono::seconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    const std::uint64_t seen = samples_;
-    return changed_.wait_for(lock, timeout, [&] { return samples_ > seen; });
-  }
-  std::uint32_t tick() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return latest_tick_;
-  }
-
- private:
-  wire::Participant participant_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::uint32_t latest_tick_ = 0;
-  std::uint64_t samples_ = 0;
-  std::map<std::string, msg::RobotStatus> robots_;
-  wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
-};
-
 // A command writer of the rogue, with an event for "matched the world's reader".
 template <class Msg, class PubSubType>
 class RogueWriter : private dds::DataWriterListener {
@@ -122,28 +78,6 @@ msg::FootBotCommand foot_bot_command(const std::string& robot, std::uint32_t tic
   c.right_wheel_speed(right);
   c.agent_pid(static_cast<std::uint32_t>(::getpid()));
   return c;
-}
-
-// The pid of the orchestrator's agent for `robot` (its command line holds "--id <robot>").
-pid_t agent_pid(pid_t orchestrator, const std::string& robot) {
-  for (pid_t pid : children_named(orchestrator, "swarm_agent")) {
-    const std::string cmdline = read_file("/proc/" + std::to_string(pid) + "/cmdline");
-    if (cmdline.find(std::string("--id\0", 5) + robot + std::string("\0", 1)) != std::string::npos) return pid;
-  }
-  return -1;
-}
-
-// A domain of its own per test process: fixed ids collide when two builds run the suite on one host.
-int test_domain(int offset) { return 150 + (static_cast<int>(::getpid()) * 3 + offset) % 60; }
-
-bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
-
-const nlohmann::json& robot_entry(const nlohmann::json& summary, const std::string& id) {
-  for (const auto& r : summary["robots"]) {
-    if (r["id"] == id) return r;
-  }
-  static const nlohmann::json none;
-  return none;
 }
 
 TEST(RoguePublisher, WorldRejectsCountsAndKeepsSteppingWhileTheRealAgentDrives) {

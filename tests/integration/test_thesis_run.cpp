@@ -11,8 +11,6 @@
 namespace swarm::testing {
 namespace {
 
-bool process_exists(pid_t pid) { return ::kill(pid, 0) == 0; }
-
 TEST(ThesisRun, FootBotsFormALineAndEyeBotsOrbitOnACircle) {
   const std::string out = fresh_dir("thesis");
   const auto shm_before = shm_files();
