@@ -23,6 +23,16 @@ void reliable_keep_last_one(Qos& qos, dds::DurabilityQosPolicyKind durability) {
   qos.resource_limits().max_samples_per_instance = 1;
 }
 
+// A reliable writer repairs a lost sample only when a heartbeat makes the reader ask for it again. The Fast DDS
+// default period is 3 s, three times the lockstep tick deadline and thirty 10 Hz ticks: a datagram lost on `lo`
+// or a full shared-memory port would cost a missed tick. Every write piggybacks a heartbeat (keep-last 1 is full
+// after each write), so the periodic one only runs while a sample is unacknowledged, and costs nothing when
+// nothing is lost.
+void fast_repair(dds::DataWriterQos& qos) {
+  qos.reliable_writer_qos().times.heartbeatPeriod = seconds(kRepairHeartbeatSeconds);
+  qos.reliable_writer_qos().times.nackResponseDelay = seconds(0.001);
+}
+
 }  // namespace
 
 dds::DataWriterQos sensors_writer_qos() {
@@ -31,6 +41,7 @@ dds::DataWriterQos sensors_writer_qos() {
   // One writer per reader: no heartbeat piggyback storm, and synchronous publishing keeps the tick in the
   // caller's thread instead of waking an asynchronous sender per sample.
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  fast_repair(qos);
   return qos;
 }
 
@@ -47,6 +58,7 @@ dds::DataWriterQos command_writer_qos() {
   qos.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
   qos.liveliness().lease_duration = seconds(kCommandLivelinessLeaseSeconds);
   qos.liveliness().announcement_period = seconds(kCommandLivelinessLeaseSeconds / 4.0);
+  fast_repair(qos);
   return qos;
 }
 

@@ -11,6 +11,9 @@ namespace swarm::wire {
 // liveliness automatically; a killed agent is noticed within this lease.
 constexpr double kCommandLivelinessLeaseSeconds = 1.0;
 
+// Heartbeat period of the reliable sensor and command writers: the longest a lost sample waits for its repair.
+constexpr double kRepairHeartbeatSeconds = 0.05;
+
 // Sensor readings, world -> agent: reliable, keep-last 1, transient-local. Only the newest tick matters,
 // and transient-local hands that newest sample to an agent that matches late or restarts (a volatile writer
 // would lose tick 0 to a reader that matched after the write).
