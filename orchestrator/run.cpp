@@ -107,6 +107,21 @@ class StatusWatcher {
   wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
 };
 
+// The first executable called `name` on PATH, or "" if there is none.
+std::string find_in_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string dir = dirs.substr(start, end - start);
+    const std::string candidate = (dir.empty() ? "." : dir) + "/" + name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    start = end + 1;
+  }
+  return "";
+}
+
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) return nlohmann::json::object();
@@ -146,6 +161,17 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
       return 2;
     }
   }
+  std::string discovery_server;
+  if (options.discovery == "server") {
+    discovery_server = find_in_path("fast-discovery-server");
+    if (discovery_server.empty()) {
+      std::cerr << "swarm: error: --discovery server needs fast-discovery-server on PATH (Debian: fastdds-tools)\n";
+      return 2;
+    }
+  } else if (options.discovery != "simple") {
+    std::cerr << "swarm: error: --discovery '" << options.discovery << "' (allowed: simple, server)\n";
+    return 2;
+  }
   std::error_code ec;
   fs::create_directories(options.out_dir + "/logs", ec);
   if (ec) {
@@ -165,6 +191,21 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
                scenario.robots.size(), mode, duration, seed, domain);
 
   ProcessGroup processes;
+  if (!discovery_server.empty()) {
+    // One server per run, on a port of the run's own (domains differ between concurrent runs). Started first
+    // and in the orchestrator's environment, so that every participant of the run, the orchestrator's own
+    // included, is its client; clients retry until it answers.
+    const int port = 11811 + domain;
+    try {
+      processes.start("discovery", {discovery_server, "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)},
+                      options.out_dir + "/logs/discovery.log");
+    } catch (const std::exception& e) {
+      std::cerr << "swarm: error: " << e.what() << "\n";
+      return 1;
+    }
+    ::setenv("ROS_DISCOVERY_SERVER", ("127.0.0.1:" + std::to_string(port)).c_str(), 1);
+    spdlog::info("discovery server on 127.0.0.1:{}", port);
+  }
   StatusWatcher status(domain);
   const auto started = Clock::now();
   std::size_t world_index = 0;
@@ -300,6 +341,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   }
   nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list, timeline);
   summary["domain"] = domain;
+  summary["discovery"] = options.discovery;
   summary["faults"]["injected"] = supervisor.injected();
   summary["faults"]["agent_exits"] = supervisor.exits();
   std::ofstream(options.out_dir + "/summary.json") << summary.dump(2) << "\n";

@@ -19,6 +19,10 @@ struct RunOptions {
   bool progress = true;
   double startup_timeout = 60;        // wall s for every agent to connect
   bool report = false;                // after the run, draw its plots (swarm report, report.hpp)
+  // DDS discovery: "simple" (every participant announces itself to all, O(N^2)) or "server" (the run starts a
+  // Fast DDS discovery server, fast-discovery-server, and every process of the run is its client through
+  // ROS_DISCOVERY_SERVER; the server only introduces participants that share a topic).
+  std::string discovery = "simple";
 };
 
 // Returns the process exit code: 0 completed, 1 the run failed, 2 bad input (nothing was started),

@@ -151,6 +151,9 @@ nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::
   s["foot_bot_contacts"] = contacts_json(timeline);
   s["arena"] = arena_json(scenario);
   s["profile_ms_per_tick"] = world_result.value("profile_ms_per_tick", nlohmann::json::object());
+  s["timing"] = {{"round_trip_ms", world_result.value("round_trip_ms", nlohmann::json::object())},
+                 {"tick_wall_ms", world_result.value("tick_wall_ms", nlohmann::json::object())},
+                 {"startup", world_result.value("startup", nlohmann::json::object())}};
   s["faults"] = {{"injected", nlohmann::json::array()},
                  {"observed", world_result.value("events", nlohmann::json::array())}};
   s["processes"] = processes;

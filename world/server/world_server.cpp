@@ -23,6 +23,7 @@
 #include "idl/participant.hpp"
 #include "idl/qos.hpp"
 #include "idl/topics.hpp"
+#include "world/server/latency_histogram.hpp"
 #include "world/server/pose_log.hpp"
 #include "world/world.hpp"
 
@@ -76,6 +77,7 @@ struct CommandSlot {
   bool liveliness_reported = false;  // DDS has told us about the writer's liveliness at least once
   std::optional<Clock::time_point> owing_since;  // published readings it has not answered since then
   std::uint64_t received = 0, missed = 0, rejected = 0, late = 0;
+  Clock::time_point published_at{};  // when this robot's readings of the current tick were written
 };
 
 // The lockstep barrier and the command mailbox, shared by the DDS listener threads and the step loop.
@@ -87,6 +89,7 @@ struct Barrier {
   std::vector<CommandSlot> slots;
   std::vector<bool> answered_tick;
   bool closed = false;             // the run is over: commands and writers coming and going change nothing
+  LatencyHistogram round_trip;     // readings written -> the owner's command for that tick taken, s
 };
 
 using FootBotSensorsWriter = wire::Writer<msg::FootBotSensors, msg::FootBotSensorsPubSubType>;
@@ -224,7 +227,9 @@ class Server {
 
   ServerExit run(const std::atomic<bool>& stop) {
     std::filesystem::create_directories(options_.out_dir);
+    const auto run_start = Clock::now();
     if (!wait_for_agents(stop)) return stop ? ServerExit::Interrupted : ServerExit::AgentsMissing;
+    startup_.all_matched = seconds_between(run_start, Clock::now());
 
     const auto total_ticks = static_cast<std::uint64_t>(std::llround(options_.duration *
                                                                      scenario_.experiment.ticks_per_second));
@@ -243,6 +248,7 @@ class Server {
         break;
       }
       const auto publish_start = Clock::now();
+      const bool first_tick = world_.tick() == 0;
       publish_readings();
       const double publish_ms = seconds_between(publish_start, Clock::now()) * 1e3;
 
@@ -253,6 +259,11 @@ class Server {
         wait_realtime(stop);
       }
       wait_ms_total_ += seconds_between(wait_start, Clock::now()) * 1e3;
+      if (first_tick) {
+        startup_.first_tick_answered = seconds_between(run_start, Clock::now());
+        startup_.first_tick_answered_epoch =
+            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+      }
       apply_commands();
       update_liveness();
 
@@ -261,6 +272,7 @@ class Server {
       accumulate_profile();
       if (world_.tick() % static_cast<std::uint32_t>(scenario_.cosim.log_every) == 0) poses.append(world_);
       maybe_publish_status(false);
+      tick_wall_.record(seconds_between(publish_start, Clock::now()));
     }
     {
       std::lock_guard<std::mutex> lock(barrier_.mutex);
@@ -349,6 +361,7 @@ class Server {
         for (std::size_t g = 0; g < out.ground().size(); ++g) out.ground()[g] = static_cast<float>(senses.ground[g]);
         fill_rab(world_.rab_inbox(i), out.rab());
         out.owner(owners_[i]);
+        mark_published(i);
         foot_bot_writers_[i]->write(out);
       } else {
         const EyeBotSenses& senses = world_.eye_bot_senses(i);
@@ -363,9 +376,18 @@ class Server {
         out.flight_state(to_wire(senses.flight_state));
         fill_rab(world_.rab_inbox(i), out.rab());
         out.owner(owners_[i]);
+        mark_published(i);
         eye_bot_writers_[i]->write(out);
       }
     }
+  }
+
+  // For the round trip: the time a robot's readings leave, taken just before its write (the robots before it in
+  // the publish loop are not its latency).
+  void mark_published(std::size_t i) {
+    const auto now = Clock::now();
+    std::lock_guard<std::mutex> lock(barrier_.mutex);
+    barrier_.slots[i].published_at = now;
   }
 
   // ---- commands in (DDS listener threads) ------------------------------------------------------------------
@@ -401,6 +423,7 @@ class Server {
     slot.owing_since.reset();
     ++slot.received;
     slot.last_tick = tick;
+    if (tick == current) barrier_.round_trip.record(seconds_between(slot.published_at, slot.last_heard));
     if (options_.mode == TimeMode::Lockstep && tick != current) {
       ++slot.late;  // answers an older tick: counted, not applied (its tick's step is done)
       slot.responsive = true;
@@ -659,6 +682,11 @@ class Server {
     status_writer_->write(status);
   }
 
+  static nlohmann::json latency_json(const LatencyHistogram& h) {
+    return {{"count", h.count()}, {"mean", h.mean() * 1e3}, {"p50", h.quantile(0.5) * 1e3},
+            {"p99", h.quantile(0.99) * 1e3}, {"max", h.max() * 1e3}};
+  }
+
   static nlohmann::json rejections(const CommandSlot& slot) {
     nlohmann::json out = nlohmann::json::object();
     for (std::size_t r = 0; r < kRejections; ++r) out[kRejectionNames[r]] = slot.rejected_by[r];
@@ -687,8 +715,16 @@ class Server {
                                      {"media", profile_sum_.media / n},
                                      {"publish", profile_sum_.publish / n},
                                      {"waiting_for_agents", wait_ms_total_ / n}};
+    result["tick_wall_ms"] = latency_json(tick_wall_);
+    // Start-up, wall seconds from the world's run start (its participant exists, the scenario is loaded):
+    // every agent matched both ways, then tick 0 answered by all. The epoch time lets a harness that knows when
+    // it launched `swarm run` compute the whole start-up.
+    result["startup"] = {{"all_matched_s", startup_.all_matched},
+                         {"first_tick_answered_s", startup_.first_tick_answered},
+                         {"first_tick_answered_epoch_s", startup_.first_tick_answered_epoch}};
     nlohmann::json robots = nlohmann::json::array();
     std::lock_guard<std::mutex> lock(barrier_.mutex);
+    result["round_trip_ms"] = latency_json(barrier_.round_trip);
     for (std::size_t i = 0; i < world_.robot_count(); ++i) {
       const CommandSlot& slot = barrier_.slots[i];
       const RobotPose p = world_.pose(i);
@@ -730,6 +766,10 @@ class Server {
   std::uint32_t last_status_tick_ = 0;
   double wall_seconds_ = 0;
   double wait_ms_total_ = 0;
+  LatencyHistogram tick_wall_;  // publish to status, per tick (main thread only)
+  struct {
+    double all_matched = 0, first_tick_answered = 0, first_tick_answered_epoch = 0;
+  } startup_;
   std::uint64_t missed_total_ = 0;
   StepProfile profile_sum_;
   std::uint64_t profiled_ticks_ = 0;

@@ -1,0 +1,317 @@
+#!/usr/bin/python3
+"""bench/scale.py: the swarm with real agent processes, at growing sizes (issue 6's table).
+
+For each number of agents N it writes a thesis-like scenario (N/2 foot-bots forming a spring-damper line, N/2
+eye-bots on a circle; 10 ticks per simulated second), runs `swarm run` on it and measures:
+
+  lockstep   simulated seconds per wall second, per-tick breakdown (world step stages, publish, waiting for
+             agents), tick wall time p50/p99, command round trip p50/p99/max, context switches per tick
+  realtime   at the scenario's 10 Hz: the share of commands that missed their tick, round trip p50/p99/max
+  start-up   `swarm run` launched -> tick 0 answered by every agent (simple discovery, or a Fast DDS discovery
+             server with --discovery server)
+  memory     resident memory, threads and file descriptors per agent and of the world, /dev/shm in use
+
+It prints a table, writes bench/results/scale.csv and scale.json and, when matplotlib is there (Debian's
+python3-matplotlib, run with /usr/bin/python3), bench/results/scale_rtf.png: real-time factor against agents.
+
+  bench/scale.py                                   the default table (8, 32, 100, 200, 400 agents)
+  bench/scale.py --agents 8,32 --modes lockstep    a quick look
+  bench/scale.py --discovery simple,server         start-up and speed under both discovery schemes
+
+Binaries come from a Release build in build-bench (SWARM_BENCH_BUILD_DIR), built if needed. Standard library only.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def build(build_dir):
+    if not os.path.exists(os.path.join(build_dir, "CMakeCache.txt")):
+        subprocess.run(["cmake", "-S", ROOT, "-B", build_dir, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release"],
+                       check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(build_dir, "CMakeCache.txt")) as cache:
+        build_type = next((line.split("=", 1)[1].strip() for line in cache if line.startswith("CMAKE_BUILD_TYPE:")), "")
+    if build_type != "Release":
+        sys.exit(f"bench/scale.py: {build_dir} is a '{build_type}' build; benchmarks want Release")
+    subprocess.run(["cmake", "--build", build_dir, "--target", "swarm", "swarm_world", "swarm_agent"], check=True,
+                   stdout=subprocess.DEVNULL)
+    return os.path.join(build_dir, "bin")
+
+
+def scenario_xml(n, seconds, mode, seed):
+    """The thesis' controllers at size n: ceil(n/2) foot-bots in a line, floor(n/2) eye-bots on a circle."""
+    foot = (n + 1) // 2
+    eye = n - foot
+    # 1 robot per 2 square metres of floor for the foot-bots, walls around; eye-bots start spread below their
+    # circle, whose circumference leaves each of them 1 m.
+    side = max(8.0, math.ceil(math.sqrt(2.0 * foot) + 3.0))
+    half = side / 2.0
+    spread = half - 1.0
+    radius = max(1.5, eye * 1.0 / (2.0 * math.pi))
+    walls = "".join(
+        f'<box id="wall_{name}" size="{sx},{sy},0.5" movable="false"><body position="{px},{py},0" '
+        f'orientation="0,0,0"/></box>'
+        for name, sx, sy, px, py in (("n", side, 0.1, 0, half - 0.05), ("s", side, 0.1, 0, -half + 0.05),
+                                     ("e", 0.1, side, half - 0.05, 0), ("w", 0.1, side, -half + 0.05, 0)))
+    eyes = ""
+    if eye > 0:
+        eyes = (f'<distribute><position method="uniform" min="{-spread},{-spread},0" max="{spread},{spread},0"/>'
+                f'<orientation method="constant" values="0,0,0"/><entity quantity="{eye}" max_trials="1000">'
+                f'<eye-bot id="eb" rab_range="5"><controller config="ebc"/></eye-bot></entity></distribute>')
+    return f"""<?xml version="1.0" ?>
+<argos-configuration>
+  <framework><system threads="0"/>
+    <experiment length="{seconds}" ticks_per_second="10" random_seed="{seed}"/></framework>
+  <controllers>
+    <spring_damper_line id="sdl"><actuators><differential_steering implementation="default"/>
+      <range_and_bearing implementation="default"/></actuators><sensors><positioning implementation="default"/>
+      <footbot_proximity implementation="default"/><range_and_bearing implementation="medium" medium="rab"/>
+      </sensors><params k="7" c="1" lambda="4" d0="1"/></spring_damper_line>
+    <eye_bot_circle id="ebc"><actuators><quadrotor_position implementation="default"/>
+      <range_and_bearing implementation="default"/></actuators><sensors><positioning implementation="default"/>
+      <range_and_bearing implementation="medium" medium="rab"/><eyebot_altitude implementation="default"/>
+      </sensors><params altitude="3.0" radius="{radius:.3f}" orbit_speed="0.3"/></eye_bot_circle>
+  </controllers>
+  <arena size="{side},{side},4" center="0,0,2">{walls}
+    <distribute><position method="uniform" min="{-spread},{-spread},0" max="{spread},{spread},0"/>
+      <orientation method="uniform" min="0,0,0" max="360,0,0"/><entity quantity="{foot}" max_trials="1000">
+      <foot-bot id="fb" rab_range="3"><controller config="sdl"/></foot-bot></entity></distribute>{eyes}
+  </arena>
+  <physics_engines><dynamics2d id="dyn2d" iterations="10"/><pointmass3d id="pm3d"/></physics_engines>
+  <media><range_and_bearing id="rab" check_occlusions="true" noise_std_dev="0" packet_drop_prob="0"/></media>
+  <cosimulation><time mode="{mode}" tick_deadline="5.0" liveliness_timeout="5.0"/><output log_every="10"/>
+  </cosimulation>
+</argos-configuration>
+"""
+
+
+def children_of(pid):
+    """Pids of the direct children of pid, with their command names."""
+    out = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                stat = f.read()
+        except OSError:
+            continue
+        name = stat[stat.index("(") + 1:stat.rindex(")")]
+        fields = stat[stat.rindex(")") + 2:].split()
+        if int(fields[1]) == pid:
+            out.append((int(entry), name))
+    return out
+
+
+def process_facts(pid):
+    facts = {}
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                if key == "VmRSS":
+                    facts["rss_mb"] = int(value.split()[0]) / 1024.0
+                elif key == "Threads":
+                    facts["threads"] = int(value)
+        facts["fds"] = len(os.listdir(f"/proc/{pid}/fd"))
+    except OSError:
+        return None
+    return facts if "rss_mb" in facts else None
+
+
+def shm_used_mb():
+    st = os.statvfs("/dev/shm")
+    return (st.f_blocks - st.f_bfree) * st.f_frsize / 2**20
+
+
+class Sample:
+    """Resident memory, threads and descriptors of the run's processes, sampled while it runs."""
+
+    def __init__(self):
+        self.agent = []  # (rss_mb, threads, fds) per agent per sample
+        self.world = []
+        self.shm_mb = 0.0
+
+    def take(self, swarm_pid, shm_base):
+        for pid, name in children_of(swarm_pid):
+            facts = process_facts(pid)
+            if not facts:
+                continue
+            row = (facts["rss_mb"], facts.get("threads", 0), facts.get("fds", 0))
+            if name.startswith("swarm_agent"):
+                self.agent.append(row)
+            elif name.startswith("swarm_world"):
+                self.world.append(row)
+        self.shm_mb = max(self.shm_mb, shm_used_mb() - shm_base)
+
+    @staticmethod
+    def column(rows, i, how):
+        return how(r[i] for r in rows) if rows else float("nan")
+
+
+def run_once(bin_dir, n, mode, seconds, discovery, seed, work):
+    scenario = os.path.join(work, f"scale_{n}_{mode}.argos")
+    with open(scenario, "w") as f:
+        f.write(scenario_xml(n, seconds, mode, seed))
+    out = os.path.join(work, f"out_{n}_{mode}_{discovery}")
+    shutil.rmtree(out, ignore_errors=True)
+    argv = [os.path.join(bin_dir, "swarm"), "run", scenario, "--out", out, "--quiet", "--startup-timeout", "900"]
+    if discovery == "server":
+        argv += ["--discovery", "server"]
+    shm_base = shm_used_mb()
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    launched = time.time()
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    sample = Sample()
+    next_sample = time.monotonic() + 2.0
+    while proc.poll() is None:
+        if time.monotonic() >= next_sample:
+            sample.take(proc.pid, shm_base)
+            next_sample = time.monotonic() + 2.0
+        try:
+            proc.wait(timeout=0.25)
+        except subprocess.TimeoutExpired:
+            pass
+    output = proc.stdout.read()
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode != 0:
+        print(f"  {n} agents {mode} {discovery}: swarm run exited {proc.returncode}:\n{output[-2000:]}",
+              file=sys.stderr)
+        return None
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    ticks = max(1, summary["ticks"])
+    timing = summary.get("timing", {})
+    profile = summary.get("profile_ms_per_tick", {})
+    startup = timing.get("startup", {})
+    switches = (after.ru_nvcsw + after.ru_nivcsw) - (before.ru_nvcsw + before.ru_nivcsw)
+    rt = timing.get("round_trip_ms", {})
+    tw = timing.get("tick_wall_ms", {})
+    missed = summary["messages"]["missed_commands"]
+    row = {
+        "agents": n, "mode": mode, "discovery": discovery, "ticks": summary["ticks"],
+        "wall_s": round(summary["wall_time"], 3), "rtf": round(summary["real_time_factor"], 3),
+        "ticks_per_s": round(summary["ticks"] / summary["wall_time"], 1) if summary["wall_time"] > 0 else 0,
+        "startup_s": round(startup.get("first_tick_answered_epoch_s", launched) - launched, 2),
+        "tick_p50_ms": round(tw.get("p50", 0), 3), "tick_p99_ms": round(tw.get("p99", 0), 3),
+        "rtt_p50_ms": round(rt.get("p50", 0), 3), "rtt_p99_ms": round(rt.get("p99", 0), 3),
+        "rtt_max_ms": round(rt.get("max", 0), 3),
+        "missed_pct": round(100.0 * missed / (ticks * n), 3),
+        "world_step_ms": round(sum(profile.get(k, 0) for k in ("commands", "physics", "sensing", "media")), 3),
+        "publish_ms": round(profile.get("publish", 0), 3),
+        "wait_ms": round(profile.get("waiting_for_agents", 0), 3),
+        "ctx_switches_per_tick": round(switches / ticks, 1),
+        "agent_rss_mb": round(Sample.column(sample.agent, 0, lambda v: sum(v) / max(1, len(sample.agent))), 1),
+        "agent_rss_max_mb": round(Sample.column(sample.agent, 0, max), 1),
+        "agent_threads": Sample.column(sample.agent, 1, max),
+        "agent_fds": Sample.column(sample.agent, 2, max),
+        "world_rss_mb": round(Sample.column(sample.world, 0, max), 1),
+        "shm_mb": round(sample.shm_mb, 1),
+    }
+    shutil.rmtree(out, ignore_errors=True)
+    return row
+
+
+COLUMNS = ["agents", "mode", "discovery", "ticks", "wall_s", "rtf", "ticks_per_s", "startup_s", "tick_p50_ms",
+           "tick_p99_ms", "rtt_p50_ms", "rtt_p99_ms", "rtt_max_ms", "missed_pct", "world_step_ms", "publish_ms",
+           "wait_ms", "ctx_switches_per_tick", "agent_rss_mb", "agent_rss_max_mb", "agent_threads", "agent_fds",
+           "world_rss_mb", "shm_mb"]
+
+
+def print_table(rows):
+    widths = {c: max(len(c), *(len(str(r[c])) for r in rows)) for c in COLUMNS}
+    print("  ".join(c.rjust(widths[c]) for c in COLUMNS))
+    for r in rows:
+        print("  ".join(str(r[c]).rjust(widths[c]) for c in COLUMNS))
+
+
+def plot(rows, path):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("bench/scale.py: no matplotlib (apt-get install python3-matplotlib; run with /usr/bin/python3)",
+              file=sys.stderr)
+        return
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for mode, discovery in sorted({(r["mode"], r["discovery"]) for r in rows}):
+        pts = sorted((r["agents"], r["rtf"]) for r in rows if r["mode"] == mode and r["discovery"] == discovery)
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=f"{mode}, {discovery} discovery")
+    ax.axhline(1.0, color="grey", linestyle=":", label="real time")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("agent processes")
+    ax.set_ylabel("real-time factor (simulated s / wall s)")
+    ax.set_title("swarm on one 2-core machine, thesis controllers, 10 ticks/s")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"wrote {path}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--agents", default="8,32,100,200,400", help="comma-separated agent counts")
+    parser.add_argument("--modes", default="lockstep,realtime", help="lockstep, realtime or both")
+    parser.add_argument("--discovery", default="simple,server", help="simple, server or both")
+    parser.add_argument("--lockstep-ticks", type=int, default=300, help="ticks per lockstep run")
+    parser.add_argument("--realtime-seconds", type=float, default=20.0, help="simulated s per realtime run")
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--out", default=os.path.join(ROOT, "bench", "results"), help="results directory")
+    parser.add_argument("--bin-dir", help="use these binaries as they are (no Release build; for trying the harness)")
+    args = parser.parse_args()
+
+    bin_dir = args.bin_dir or build(os.environ.get("SWARM_BENCH_BUILD_DIR", os.path.join(ROOT, "build-bench")))
+    os.makedirs(args.out, exist_ok=True)
+    with open("/proc/cpuinfo") as f:
+        cpu = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), "?")
+    machine = (f"{os.cpu_count()} logical CPUs, {cpu}, {os.uname().sysname} {os.uname().release}, "
+               f"{time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}, load average "
+               f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    print(f"machine: {machine}")
+    rows = []
+    work = tempfile.mkdtemp(prefix="swarm_scale_")
+    try:
+        for discovery in args.discovery.split(","):
+            for mode in args.modes.split(","):
+                for n in (int(v) for v in args.agents.split(",")):
+                    seconds = args.lockstep_ticks / 10.0 if mode == "lockstep" else args.realtime_seconds
+                    t0 = time.monotonic()
+                    row = run_once(bin_dir, n, mode, seconds, discovery, args.seed, work)
+                    if row:
+                        rows.append(row)
+                        print(f"  {n:4d} agents  {mode:8s}  {discovery:6s} discovery: x{row['rtf']:.2f} real time, "
+                              f"start-up {row['startup_s']} s, missed {row['missed_pct']} %, "
+                              f"agent {row['agent_rss_mb']} MB ({time.monotonic() - t0:.0f} s)", flush=True)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    if not rows:
+        sys.exit("bench/scale.py: no run completed")
+    print()
+    print_table(rows)
+    with open(os.path.join(args.out, "scale.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+    with open(os.path.join(args.out, "scale.json"), "w") as f:
+        json.dump({"machine": machine, "command": " ".join(sys.argv), "rows": rows}, f, indent=2)
+    plot(rows, os.path.join(args.out, "scale_rtf.png"))
+
+
+if __name__ == "__main__":
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    main()
