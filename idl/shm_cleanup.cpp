@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
@@ -23,9 +24,10 @@ bool locked_by_someone(const fs::path& path) {
   return locked;
 }
 
-void remove(const fs::path& dir, const std::string& name, ShmCleanupReport& report) {
+// Removes `name` and reports it; with `apply` false (a dry run) only reports it if it exists.
+void remove(const fs::path& dir, const std::string& name, ShmCleanupReport& report, bool apply = true) {
   std::error_code ec;
-  if (fs::remove(dir / name, ec)) report.removed.push_back(name);
+  if (apply ? fs::remove(dir / name, ec) : fs::exists(dir / name, ec)) report.removed.push_back(name);
 }
 
 }  // namespace
@@ -43,7 +45,9 @@ std::vector<std::string> list_fastdds_shm(const std::string& directory) {
   return names;
 }
 
-ShmCleanupReport remove_orphan_ports(const std::string& directory) {
+namespace {
+
+ShmCleanupReport orphan_ports(const std::string& directory, bool apply) {
   ShmCleanupReport report;
   const fs::path dir(directory);
   static const std::regex port("^fastrtps_port[0-9]{1,5}$");
@@ -53,17 +57,19 @@ ShmCleanupReport remove_orphan_ports(const std::string& directory) {
     std::smatch m;
     if (std::regex_match(name, port)) {
       if (!fs::exists(dir / (name + "_el"), ec)) {
-        remove(dir, name, report);
-        remove(dir, "sem." + name + "_mutex", report);
+        remove(dir, name, report, apply);
+        remove(dir, "sem." + name + "_mutex", report, apply);
       }
     } else if (std::regex_match(name, m, mutex)) {
-      if (!fs::exists(dir / m[1].str(), ec) && !fs::exists(dir / (m[1].str() + "_el"), ec)) remove(dir, name, report);
+      if (!fs::exists(dir / m[1].str(), ec) && !fs::exists(dir / (m[1].str() + "_el"), ec)) {
+        remove(dir, name, report, apply);
+      }
     }
   }
   return report;
 }
 
-ShmCleanupReport clean_stale_shm(const std::vector<pid_t>& dead_pids, const std::string& directory) {
+ShmCleanupReport stale_segments(const std::vector<pid_t>& dead_pids, const std::string& directory, bool apply) {
   ShmCleanupReport report;
   const fs::path dir(directory);
   static const std::regex segment_lock("^fastrtps_[0-9a-z]{16}_el$");
@@ -75,22 +81,38 @@ ShmCleanupReport clean_stale_shm(const std::vector<pid_t>& dead_pids, const std:
     if (std::regex_match(name, segment_lock) || std::regex_match(name, port_lock)) {
       if (locked_by_someone(dir / name)) continue;
       const std::string base = name.substr(0, name.size() - 3);
-      remove(dir, base, report);
-      remove(dir, name, report);
-      if (std::regex_match(name, port_lock)) remove(dir, "sem." + base + "_mutex", report);
+      remove(dir, base, report, apply);
+      remove(dir, name, report, apply);
+      if (std::regex_match(name, port_lock)) remove(dir, "sem." + base + "_mutex", report, apply);
     } else if (std::regex_match(name, m, datasharing)) {
       const unsigned low = static_cast<unsigned>(std::stoul(m[1].str(), nullptr, 16));
       const unsigned high = static_cast<unsigned>(std::stoul(m[2].str(), nullptr, 16));
       const unsigned pid_bits = low | (high << 8);
       for (pid_t pid : dead_pids) {
         if ((static_cast<unsigned>(pid) & 0xffffu) == pid_bits) {
-          remove(dir, name, report);
+          remove(dir, name, report, apply);
           break;
         }
       }
     }
   }
   return report;
+}
+
+}  // namespace
+
+ShmCleanupReport remove_orphan_ports(const std::string& directory) { return orphan_ports(directory, true); }
+
+ShmCleanupReport clean_stale_shm(const std::vector<pid_t>& dead_pids, const std::string& directory) {
+  return stale_segments(dead_pids, directory, true);
+}
+
+std::vector<std::string> find_stale_shm(const std::vector<pid_t>& dead_pids, const std::string& directory) {
+  std::vector<std::string> out = stale_segments(dead_pids, directory, false).removed;
+  for (auto& name : orphan_ports(directory, false).removed) out.push_back(std::move(name));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace swarm::wire

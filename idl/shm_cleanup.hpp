@@ -25,6 +25,11 @@ ShmCleanupReport clean_stale_shm(const std::vector<pid_t>& dead_pids, const std:
 // so only lock-less ports are removed; call this when the processes that used them have exited.
 ShmCleanupReport remove_orphan_ports(const std::string& directory = "/dev/shm");
 
+// What clean_stale_shm(dead_pids) and remove_orphan_ports() would remove, removing nothing: the files no live
+// process holds, and the data-sharing segments of `dead_pids`. Files of other live processes are not in it, so a
+// test can check that a run left nothing behind while other DDS programs run on the machine.
+std::vector<std::string> find_stale_shm(const std::vector<pid_t>& dead_pids, const std::string& directory = "/dev/shm");
+
 // The Fast DDS files in `directory` (for tests and for the orchestrator's final check).
 std::vector<std::string> list_fastdds_shm(const std::string& directory = "/dev/shm");
 

@@ -64,6 +64,30 @@ TEST_F(ShmCleanup, RemovesDataSharingSegmentsOfDeadPidsOnly) {
   EXPECT_EQ(list_fastdds_shm(dir_.string()).size(), 1u);
 }
 
+// The dry run names what the two clean-ups would remove, and removes nothing: a live owner's files and another
+// process's data-sharing segments are not in it.
+TEST_F(ShmCleanup, FindStaleNamesWhatCleanupWouldRemoveAndRemovesNothing) {
+  touch("fastrtps_0123456789abcdef");
+  touch("fastrtps_0123456789abcdef_el");
+  touch("fastrtps_fedcba9876543210");
+  touch("fastrtps_fedcba9876543210_el");
+  const int fd = ::open((dir_ / "fastrtps_fedcba9876543210_el").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_SH), 0);
+  touch("fast_datasharing_01.0f.78.fd.d8.1a.35.f7.00.00.00.00_0.0.1.3");
+  touch("fast_datasharing_01.0f.78.fd.d9.1a.35.f7.00.00.00.00_0.0.1.3");
+  touch("fastrtps_port7415");
+  touch("sem.fastrtps_port7415_mutex");
+
+  const std::vector<std::string> stale = find_stale_shm({0x1ad8}, dir_.string());
+  const std::vector<std::string> expected = {"fast_datasharing_01.0f.78.fd.d8.1a.35.f7.00.00.00.00_0.0.1.3",
+                                             "fastrtps_0123456789abcdef", "fastrtps_0123456789abcdef_el",
+                                             "fastrtps_port7415", "sem.fastrtps_port7415_mutex"};
+  EXPECT_EQ(stale, expected);
+  EXPECT_EQ(list_fastdds_shm(dir_.string()).size(), 8u);  // nothing removed
+  ::close(fd);
+}
+
 TEST_F(ShmCleanup, RemovesPortsWhoseLockFileIsGone) {
   touch("fastrtps_port7415");  // orphan: no lock file
   touch("sem.fastrtps_port7415_mutex");

@@ -217,4 +217,27 @@ inline std::set<std::string> shm_files() {
   return std::set<std::string>(names.begin(), names.end());
 }
 
+// The pids of every process a run started, from its summary.json text ("processes").
+inline std::vector<pid_t> process_pids(const std::string& summary_text) {
+  std::vector<pid_t> out;
+  for (const auto& p : nlohmann::json::parse(summary_text)["processes"]) out.push_back(p["pid"].get<pid_t>());
+  return out;
+}
+
+inline std::vector<pid_t> concat(std::vector<pid_t> a, const std::vector<pid_t>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// The Fast DDS files a run left behind: stale ones (no live process holds them, or data-sharing segments of the
+// run's processes `pids`, all exited) that were not there `before`. Files of other DDS programs running on the
+// machine at the same time (a parallel test) are live, so not counted.
+inline std::vector<std::string> stale_shm(const std::set<std::string>& before, const std::vector<pid_t>& pids) {
+  std::vector<std::string> out;
+  for (const auto& name : wire::find_stale_shm(pids)) {
+    if (!before.count(name)) out.push_back(name);
+  }
+  return out;
+}
+
 }  // namespace swarm::testing

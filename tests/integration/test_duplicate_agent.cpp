@@ -125,7 +125,8 @@ TEST(DuplicateAgent, SecondAgentForARobotIsToldAndExitsWhileTheFirstKeepsDriving
   expect_finite_line(out);
 
   for (pid_t pid : started) EXPECT_FALSE(process_exists(pid)) << pid;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  started.push_back(duplicate_pid);
+  for (const auto& f : stale_shm(shm_before, started)) ADD_FAILURE() << "stale /dev/shm/" << f;
 }
 
 // Waits until the orchestrator has removed the data-sharing segments of the killed process `pid` (bytes 4-5 of a
@@ -233,7 +234,8 @@ TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
   }
 
   for (pid_t pid : started) EXPECT_FALSE(process_exists(pid)) << pid;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  started.push_back(replacement_pid);
+  for (const auto& f : stale_shm(shm_before, started)) ADD_FAILURE() << "stale /dev/shm/" << f;
 }
 
 }  // namespace

@@ -61,7 +61,9 @@ TEST(Faults, KilledAgentsAreMarkedDeadTheSwarmHoldsAndARestartedAgentRejoins) {
 
   const CliResult result = cli.finish(std::chrono::seconds(180));
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  for (const auto& f : stale_shm(shm_before, process_pids(read_file(out + "/summary.json")))) {
+    ADD_FAILURE() << "stale /dev/shm/" << f;
+  }
 
   const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
   const auto& faults = summary["faults"];

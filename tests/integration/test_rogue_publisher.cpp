@@ -11,6 +11,7 @@
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 
 #include <cmath>
+#include <fstream>
 #include <condition_variable>
 #include <limits>
 #include <map>
@@ -84,8 +85,18 @@ TEST(RoguePublisher, WorldRejectsCountsAndKeepsSteppingWhileTheRealAgentDrives) 
   const std::string out = fresh_dir("rogue");
   const auto shm_before = shm_files();
   const int domain = test_domain(0);
+  // The thesis scenario with a 10 s tick deadline and liveliness timeout: this test is about judging hostile
+  // samples, and asserts that the real agents answered every tick; a starved machine (CI neighbours, parallel
+  // builds) must not turn a slow tick into a missed one here. Deadlines are test_faults' subject.
+  std::string text = read_file(source("experiments/thesis.argos"));
+  const std::string timing = R"(tick_deadline="1.0" liveliness_timeout="1.0")";
+  const std::size_t at = text.find(timing);
+  ASSERT_NE(at, std::string::npos) << "experiments/thesis.argos changed its <time> element";
+  text.replace(at, timing.size(), R"(tick_deadline="10.0" liveliness_timeout="10.0")");
+  const std::string scenario = out + "/thesis_patient.argos";
+  std::ofstream(scenario) << text;
   StatusProbe probe(domain);
-  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", kDuration, "--domain",
+  SwarmCli cli({"run", scenario, "--out", out, "--duration", kDuration, "--domain",
                 std::to_string(domain), "--quiet"},
                out + "/swarm.log");
   ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
@@ -190,7 +201,7 @@ TEST(RoguePublisher, WorldRejectsCountsAndKeepsSteppingWhileTheRealAgentDrives) 
   EXPECT_LT(lm.max_spacing_error, 0.10);
 
   for (pid_t pid : started) EXPECT_FALSE(process_exists(pid)) << pid;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  for (const auto& f : stale_shm(shm_before, started)) ADD_FAILURE() << "stale /dev/shm/" << f;
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ TEST(ThesisRun, FootBotsFormALineAndEyeBotsOrbitOnACircle) {
   // Nothing left behind.
   for (pid_t pid : worlds) EXPECT_FALSE(process_exists(pid)) << pid;
   for (pid_t pid : agents) EXPECT_FALSE(process_exists(pid)) << pid;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  for (const auto& f : stale_shm(shm_before, concat(worlds, agents))) ADD_FAILURE() << "stale /dev/shm/" << f;
 
   // The formation, judged from the trajectories themselves.
   const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/poses.csv");
@@ -108,7 +108,7 @@ TEST(ThesisRun, CtrlCStopsEverythingAndLeavesNothingBehind) {
   EXPECT_EQ(result.exit_code, 130) << result.output;
   for (pid_t pid : agents) EXPECT_FALSE(process_exists(pid)) << pid;
   for (pid_t pid : worlds) EXPECT_FALSE(process_exists(pid)) << pid;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  for (const auto& f : stale_shm(shm_before, concat(worlds, agents))) ADD_FAILURE() << "stale /dev/shm/" << f;
   const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
   EXPECT_FALSE(summary["completed"].get<bool>());
   EXPECT_GT(summary["ticks"].get<int>(), 20);
@@ -133,7 +133,7 @@ TEST(ThesisRun, KilledOrchestratorTakesItsChildrenAlong) {
   // anyone's children we can wait for, so wait on their pidfds.
   for (pid_t pid : agents) EXPECT_TRUE(wait_for_exit(pid, std::chrono::seconds(20))) << pid;
   for (pid_t pid : worlds) EXPECT_TRUE(wait_for_exit(pid, std::chrono::seconds(20))) << pid;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  for (const auto& f : stale_shm(shm_before, concat(worlds, agents))) ADD_FAILURE() << "stale /dev/shm/" << f;
 }
 
 }  // namespace
