@@ -80,8 +80,9 @@ int main(int argc, char** argv) {
   auto* domain_opt = run_cmd->add_option("--domain", domain, "DDS domain id (default: SWARM_DOMAIN or from the pid)");
   run_cmd->add_option("--startup-timeout", run.startup_timeout, "wall seconds for every agent to connect");
   run_cmd->add_option("--bin-dir", run.bin_dir, "directory of swarm_world and swarm_agent");
-  run_cmd->add_option("--discovery", run.discovery, "DDS discovery: simple or server (a Fast DDS discovery server)")
-      ->check(CLI::IsMember({"simple", "server"}));
+  run_cmd->add_option("--discovery", run.discovery,
+                      "DDS discovery: simple, server (a Fast DDS discovery server) or auto (server above 16 robots)")
+      ->check(CLI::IsMember({"simple", "server", "auto"}));
   run_cmd->add_flag("--quiet", quiet, "no progress line");
   run_cmd->add_flag("--report", run.report, "after the run, draw its plots as `swarm report DIR` does");
 

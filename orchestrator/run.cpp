@@ -162,13 +162,14 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     }
   }
   std::string discovery_server;
-  if (options.discovery == "server") {
+  const std::string discovery = effective_discovery(options.discovery, scenario.robots.size());
+  if (discovery == "server") {
     discovery_server = find_in_path("fast-discovery-server");
     if (discovery_server.empty()) {
       std::cerr << "swarm: error: --discovery server needs fast-discovery-server on PATH (Debian: fastdds-tools)\n";
       return 2;
     }
-  } else if (options.discovery != "simple") {
+  } else if (discovery != "simple") {
     std::cerr << "swarm: error: --discovery '" << options.discovery << "' (allowed: simple, server)\n";
     return 2;
   }
@@ -341,7 +342,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   }
   nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list, timeline);
   summary["domain"] = domain;
-  summary["discovery"] = options.discovery;
+  summary["discovery"] = discovery;
   summary["faults"]["injected"] = supervisor.injected();
   summary["faults"]["agent_exits"] = supervisor.exits();
   std::ofstream(options.out_dir + "/summary.json") << summary.dump(2) << "\n";

@@ -19,11 +19,20 @@ struct RunOptions {
   bool progress = true;
   double startup_timeout = 60;        // wall s for every agent to connect
   bool report = false;                // after the run, draw its plots (swarm report, report.hpp)
-  // DDS discovery: "simple" (every participant announces itself to all, O(N^2)) or "server" (the run starts a
+  // DDS discovery: "simple" (every participant announces itself to all, O(N^2)), "server" (the run starts a
   // Fast DDS discovery server, fast-discovery-server, and every process of the run is its client through
-  // ROS_DISCOVERY_SERVER; the server only introduces participants that share a topic).
-  std::string discovery = "simple";
+  // ROS_DISCOVERY_SERVER; the server only introduces participants that share a topic), or "auto": server above
+  // kAutoDiscoveryServerRobots robots, where simple discovery's start-up storm starves a 2-core host.
+  std::string discovery = "auto";
 };
+
+constexpr std::size_t kAutoDiscoveryServerRobots = 16;
+
+// The discovery scheme a run of `robots` robots uses for `requested` ("simple", "server" or "auto").
+inline std::string effective_discovery(const std::string& requested, std::size_t robots) {
+  if (requested != "auto") return requested;
+  return robots > kAutoDiscoveryServerRobots ? "server" : "simple";
+}
 
 // Returns the process exit code: 0 completed, 1 the run failed, 2 bad input (nothing was started),
 // 130 interrupted.

@@ -12,7 +12,8 @@ add_library(swarm_controllers STATIC
   controllers/leader_following.cpp
   controllers/aggregation.cpp
   controllers/dispersion.cpp
-  controllers/flocking.cpp)
+  controllers/flocking.cpp
+  controllers/footbot_diffusion.cpp)
 target_include_directories(swarm_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_controllers PUBLIC Eigen3::Eigen PRIVATE swarm_warnings)
 

@@ -8,6 +8,7 @@
 #include "robot_agent/controllers/aggregation.hpp"
 #include "robot_agent/controllers/circle_formation.hpp"
 #include "robot_agent/controllers/dispersion.hpp"
+#include "robot_agent/controllers/footbot_diffusion.hpp"
 #include "robot_agent/controllers/eye_bot_circle.hpp"
 #include "robot_agent/controllers/flocking.hpp"
 #include "robot_agent/controllers/lattice.hpp"
@@ -118,6 +119,11 @@ std::vector<ControllerInfo> build_registry() {
       "Reynolds flocking: alignment with the headings the flockmates broadcast, cohesion, separation, an "
       "optional common goal direction, at a cruise speed",
       flocking_param_infos(), make_flocking));
+  registry.push_back(foot_bot(
+      "footbot_diffusion",
+      "ARGoS' footbot_diffusion example: drive straight, turn away from what the 24 proximity sensors see; sends a "
+      "10-byte range-and-bearing message every tick (the scale benchmarks' workload)",
+      diffusion_param_infos(), make_diffusion));
 
   return registry;
 }

@@ -15,3 +15,4 @@ swarm_add_test(test_behaviours LIBS swarm_controllers SOURCES
 swarm_add_test(test_behaviours_closed_loop LIBS swarm_controllers SOURCES
   test_lattice_closed_loop.cpp test_circle_formation_closed_loop.cpp test_leader_following_closed_loop.cpp
   test_aggregation_closed_loop.cpp test_dispersion_closed_loop.cpp test_flocking_closed_loop.cpp)
+swarm_add_test(test_footbot_diffusion SOURCES test_footbot_diffusion.cpp LIBS swarm_controllers)
