@@ -2,6 +2,7 @@
 # scenario.hpp is the face; xml_reader and placement are internals.
 add_library(swarm_scenario STATIC
   scenario.cpp
+  catalog.cpp
   xml_reader.cpp
   placement.cpp)
 target_include_directories(swarm_scenario PUBLIC ${PROJECT_SOURCE_DIR})

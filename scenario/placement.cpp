@@ -72,6 +72,13 @@ Obstruction Occupancy::check(const RobotDef& robot) const {
     if (std::hypot(local_x - nearest_x, local_y - nearest_y) < radius) return {Obstruction::Kind::Box, b};
   }
 
+  for (std::size_t c = 0; c < arena_.cylinders.size(); ++c) {
+    const CylinderDef& cylinder = arena_.cylinders[c];
+    if (robot.position.z() >= cylinder.position.z() + cylinder.height) continue;
+    const Eigen::Vector2d gap = (robot.position - cylinder.position).head<2>();
+    if (gap.norm() < radius + cylinder.radius) return {Obstruction::Kind::Cylinder, c};
+  }
+
   const Layer& layer = layers_[layer_of(robot.kind)];
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {

@@ -50,9 +50,9 @@ struct Vector3Distribution {
 
 // What a candidate robot pose runs into, if anything.
 struct Obstruction {
-  enum class Kind { None, OutsideArena, Box, Robot };
+  enum class Kind { None, OutsideArena, Box, Cylinder, Robot };
   Kind kind = Kind::None;
-  std::size_t index = 0;  // into ArenaDef::boxes, or into Occupancy's placed robots
+  std::size_t index = 0;  // into ArenaDef::boxes or ::cylinders, or into Occupancy's placed robots
 };
 
 // The arena, its boxes and the robots placed so far. Robots of a layer are hashed into a grid of cells one
@@ -63,7 +63,7 @@ class Occupancy {
 
   // Outside the arena: the footprint must fit inside the walls, |x - center.x| + radius <= size.x / 2 (and y),
   // and z inside the arena's height and >= 0 (the floor). A box is hit when the footprints overlap and the robot is
-  // below its top. Robots overlap when their centres are closer than the sum of their radii. Touching is allowed.
+  // below its top; a cylinder likewise. Robots overlap when their centres are closer than the sum of their radii. Touching is allowed.
   Obstruction check(const RobotDef& robot) const;
   void add(const RobotDef& robot);
   const RobotDef& placed(std::size_t index) const { return placed_[index]; }

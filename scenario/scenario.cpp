@@ -17,6 +17,7 @@
 #include <system_error>
 #include <variant>
 
+#include "scenario/limits.hpp"
 #include "scenario/placement.hpp"
 #include "scenario/xml_reader.hpp"
 
@@ -68,6 +69,35 @@ std::optional<FaultAction> fault_action_from_string(const std::string& name) {
   return std::nullopt;
 }
 
+namespace {
+// ARGoS's CColor constants; the grey levels are round(255 k / 10).
+const std::vector<std::pair<std::string, Color>>& named_colors() {
+  static const std::vector<std::pair<std::string, Color>> colors = {
+      {"black", {0, 0, 0}},        {"white", {255, 255, 255}}, {"red", {255, 0, 0}},       {"green", {0, 255, 0}},
+      {"blue", {0, 0, 255}},       {"yellow", {255, 255, 0}},  {"magenta", {255, 0, 255}}, {"cyan", {0, 255, 255}},
+      {"orange", {255, 140, 0}},   {"brown", {165, 42, 42}},   {"purple", {160, 32, 240}}, {"gray10", {26, 26, 26}},
+      {"gray20", {51, 51, 51}},    {"gray30", {77, 77, 77}},   {"gray40", {102, 102, 102}}, {"gray50", {128, 128, 128}},
+      {"gray60", {153, 153, 153}}, {"gray70", {179, 179, 179}}, {"gray80", {204, 204, 204}}, {"gray90", {230, 230, 230}}};
+  return colors;
+}
+}  // namespace
+
+std::optional<Color> color_from_name(const std::string& name) {
+  for (const auto& [known, color] : named_colors()) {
+    if (known == name) return color;
+  }
+  return std::nullopt;
+}
+
+const std::vector<std::string>& color_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& entry : named_colors()) out.push_back(entry.first);
+    return out;
+  }();
+  return names;
+}
+
 const ControllerDef* Scenario::find_controller(const std::string& id) const {
   for (const ControllerDef& controller : controllers) {
     if (controller.id == id) return &controller;
@@ -93,11 +123,32 @@ using detail::Reader;
 using detail::RealRange;
 using detail::Vector3Distribution;
 using detail::XMLElement;
+// The loader's table (limits.hpp).
+using detail::kActuators;
+using detail::kArenaSize;
+using detail::kBaseNum;
+using detail::kBoxSize;
+using detail::kCameraRange;
+using detail::kCylinderSize;
+using detail::kFloorMarkers;
+using detail::kIterations;
+using detail::kLength;
+using detail::kLogEvery;
+using detail::kMarkerSize;
+using detail::kMaxRobots;
+using detail::kMaxTrials;
+using detail::kQuantity;
+using detail::kRabRange;
+using detail::kSeed;
+using detail::kSensors;
+using detail::kThreads;
+using detail::kTicksPerSecond;
+using detail::kTimeout;
+using detail::kUnitInterval;
 
 // Hostile-input limits: a scenario is a few kB; these only stop a mistaken or malicious file from exhausting
 // memory or time before it is rejected.
 constexpr std::size_t kMaxFileBytes = 16u << 20;
-constexpr std::uint64_t kMaxRobots = 10000;
 constexpr std::size_t kMaxBoxes = 1000;
 constexpr std::size_t kMaxControllers = 1000;  // each new id is compared with the earlier ones
 constexpr std::size_t kMaxAttributes = 100;    // per element; see RawTextCheck
@@ -108,35 +159,12 @@ constexpr std::size_t kMaxOtherIdLength = 63;
 // 1000 boxes fit in it at 10 draws each; the thesis takes a few dozen.
 constexpr std::uint64_t kMaxPlacementWork = 100'000'000;
 
-// Allowed ranges, as the struct comments in scenario.hpp state them. Defaults live in the struct initialisers.
-const RealRange kLength{0, 1e7};  // s; 0 = unbounded
-const IntRange kTicksPerSecond{1, 1000};
-const IntRange kSeed{0, std::numeric_limits<std::uint64_t>::max()};
-const IntRange kThreads{0, 1024};
-const RealRange kArenaSize{0, 10000, true, false};
-const RealRange kBoxSize{0, 10000, true, false};
-const RealRange kRabRange{0, 100, true, false};
-const IntRange kQuantity{1, kMaxRobots};
-const IntRange kMaxTrials{1, 100000};
-const IntRange kBaseNum{0, 1000000000};
-const IntRange kIterations{1, 100};
-const RealRange kUnitInterval{0, 1};
-const RealRange kTimeout{0, 60, true, false};
-const IntRange kLogEvery{1, 100000};
-
 // Farthest a gaussian draw lands from its mean, in standard deviations: PlacementRng::gaussian() draws
 // u1 >= 2^-53, so sqrt(-2 ln u1) <= 8.58. A distribution whose reach overflows a double could draw an infinite
 // pose (and an infinite yaw in degrees becomes a NaN in radians).
 constexpr double kGaussianReach = 9;
 
 constexpr const char* kRobotIdRule = "[A-Za-z0-9_]{1,15}, unique among all robots";
-// ARGoS device names. ARGoS has no eye-bot altimeter; ours is named after its robot as ARGoS names
-// robot-specific devices (footbot_proximity, eyebot_proximity).
-constexpr const char* kSensors[] = {"positioning",          "footbot_proximity", "range_and_bearing",
-                                    "footbot_motor_ground", "eyebot_altitude",   "colored_blob_omnidirectional_camera"};
-constexpr const char* kActuators[] = {"differential_steering", "range_and_bearing", "leds", "quadrotor_position",
-                                      "quadrotor_speed"};
-
 bool is_id_char(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
 }
@@ -199,7 +227,7 @@ struct Distribution {
   Vector3Distribution position;
   Vector3Distribution orientation;  // degrees
   std::uint64_t quantity = 0;
-  std::uint64_t max_trials = 100;  // ARGoS's default
+  std::uint64_t max_trials = detail::kDefaultMaxTrials;
   std::uint64_t base_num = 0;      // ARGoS's first index
   std::vector<std::string> ids;    // generated: base id + (base_num + i)
 };
@@ -287,6 +315,7 @@ class Loader {
       }
       if (const XMLElement* sensors = reader_.optional_child(*element, "sensors")) {
         def.sensors = read_devices(*sensors, kSensors);
+        read_sensor_params(*sensors, def);
       }
       if (const XMLElement* actuators = reader_.optional_child(*element, "actuators")) {
         def.actuators = read_devices(*actuators, kActuators);
@@ -337,6 +366,141 @@ class Loader {
     return names;
   }
 
+  // The devices whose simulation depends on their attributes; the other devices accept any (implementation=..).
+  void read_sensor_params(const XMLElement& sensors, ControllerDef& def) {
+    if (const XMLElement* ground = sensors.FirstChildElement("footbot_motor_ground")) {
+      reader_.allow_attributes(*ground, {"implementation", "noise_level"});
+      def.ground.noise_level = reader_.real(*ground, "noise_level", kUnitInterval, def.ground.noise_level);
+    }
+    if (const XMLElement* camera = sensors.FirstChildElement("colored_blob_omnidirectional_camera")) {
+      reader_.allow_attributes(*camera, {"implementation", "medium", "show_rays", "range", "check_occlusions"});
+      def.camera.enabled = true;
+      def.camera.range = reader_.real(*camera, "range", kCameraRange, def.camera.range);
+      def.camera.check_occlusions = reader_.boolean(*camera, "check_occlusions", def.camera.check_occlusions);
+    }
+  }
+
+  // "name" or "r,g,b" (see Color).
+  Color read_color(const XMLElement& element, const char* name, Color fallback) {
+    const char* text = element.Attribute(name);
+    if (text == nullptr) return fallback;
+    const std::string value = text;
+    if (const auto named = color_from_name(value)) return *named;
+    const std::string allowed = "a colour name (" + [] {
+      std::string names;
+      for (const std::string& n : color_names()) names += (names.empty() ? "" : ", ") + n;
+      return names;
+    }() + ") or \"r,g,b\" with integers in [0, 255]";
+    Color color;
+    std::uint8_t* channels[3] = {&color.r, &color.g, &color.b};
+    std::size_t begin = 0;
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t comma = value.find(',', begin);
+      if ((c < 2) == (comma == std::string::npos)) {
+        reader_.fail_attribute(element, name, "unknown colour " + quoted(value), allowed);
+      }
+      const std::string part = value.substr(begin, c < 2 ? comma - begin : std::string::npos);
+      std::uint64_t channel = 0;
+      if (detail::parse_unsigned(part, channel) || channel > 255) {
+        reader_.fail_attribute(element, name, "unknown colour " + quoted(value), allowed);
+      }
+      *channels[c] = static_cast<std::uint8_t>(channel);
+      begin = comma + 1;
+    }
+    return color;
+  }
+
+  // "x,y": two finite numbers.
+  Eigen::Vector2d required_vector2(const XMLElement& element, const char* name, const char* labels) {
+    const std::string text = reader_.required_text(element, name, std::string("2 comma-separated numbers ") + labels);
+    const std::size_t comma = text.find(',');
+    double x = 0, y = 0;
+    if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos ||
+        detail::parse_real(std::string_view(text).substr(0, comma), x) ||
+        detail::parse_real(std::string_view(text).substr(comma + 1), y)) {
+      reader_.fail_attribute(element, name, quoted(text) + " is not 2 finite numbers",
+                             std::string("2 comma-separated numbers ") + labels);
+    }
+    return {x, y};
+  }
+
+  // <floor id=".." color=".."> <circle/> <rectangle/> <line/> ... </floor>
+  void read_floor(const XMLElement& element) {
+    reader_.allow_attributes(element, {"id", "color", "source", "pixels_per_meter"});
+    if (const char* source = element.Attribute("source")) {
+      if (std::string(source) != "markers") {
+        reader_.fail_attribute(element, "source", "floor source " + quoted(source) + " is not supported",
+                               "\"markers\" (the default): a colour and <circle>, <rectangle>, <line> markers");
+      }
+    }
+    FloorDef& floor = scenario_.arena.floor;
+    floor.color = read_color(element, "color", floor.color);
+    for (const XMLElement* marker = element.FirstChildElement(); marker != nullptr;
+         marker = marker->NextSiblingElement()) {
+      if (floor.markers.size() == kMaxBoxes) {
+        reader_.fail(*marker, "too many floor markers", "at most " + std::to_string(kMaxBoxes));
+      }
+      const std::string name = marker->Name();
+      reader_.allow_no_children(*marker);
+      FloorMarkerDef def;
+      if (name == "circle") {
+        reader_.allow_attributes(*marker, {"center", "radius", "color"});
+        def.shape = FloorMarkerDef::Shape::Circle;
+        def.center = required_vector2(*marker, "center", "x,y");
+        def.radius = reader_.required_real(*marker, "radius", kMarkerSize);
+      } else if (name == "rectangle") {
+        reader_.allow_attributes(*marker, {"center", "size", "orientation", "color"});
+        def.shape = FloorMarkerDef::Shape::Rectangle;
+        def.center = required_vector2(*marker, "center", "x,y");
+        def.size = required_vector2(*marker, "size", "x,y");
+        if (!kMarkerSize.contains(def.size.x()) || !kMarkerSize.contains(def.size.y())) {
+          reader_.fail_attribute(*marker, "size", quoted(marker->Attribute("size")) + " is out of range",
+                                 "each of x,y " + kMarkerSize.describe() + " m");
+        }
+        def.yaw = detail::yaw_from_degrees(reader_.real(*marker, "orientation", RealRange{-1e6, 1e6}, 0.0));
+      } else if (name == "line") {
+        reader_.allow_attributes(*marker, {"from", "to", "width", "color"});
+        def.shape = FloorMarkerDef::Shape::Line;
+        def.from = required_vector2(*marker, "from", "x,y");
+        def.to = required_vector2(*marker, "to", "x,y");
+        def.width = reader_.required_real(*marker, "width", kMarkerSize);
+        if (def.from == def.to) {
+          reader_.fail_attribute(*marker, "to", "a line from " + quoted(marker->Attribute("from")) + " to itself",
+                                 "to different from from");
+        }
+      } else {
+        reader_.fail(*marker, "unknown floor marker " + quoted(name) + " in <floor>", "one of: " + join(kFloorMarkers));
+      }
+      if (marker->Attribute("color") == nullptr) {
+        reader_.fail_attribute(*marker, "color", "missing colour", "a colour name or \"r,g,b\"");
+      }
+      def.color = read_color(*marker, "color", def.color);
+      floor.markers.push_back(def);
+    }
+  }
+
+  // <cylinder id=".." radius=".." height=".." movable="false"><body position="x,y,z"/></cylinder>
+  CylinderDef read_cylinder(const XMLElement& element) {
+    reader_.allow_attributes(element, {"id", "radius", "height", "movable"});
+    reader_.allow_children(element, {"body"});
+    CylinderDef cylinder;
+    cylinder.id = reader_.required_text(element, "id", "a unique entity id");
+    if (!valid_other_id(cylinder.id)) {
+      reader_.fail_attribute(element, "id", "invalid cylinder id " + quoted(cylinder.id), "[A-Za-z0-9_.-]{1,63}");
+    }
+    cylinder.radius = reader_.required_real(element, "radius", kCylinderSize);
+    cylinder.height = reader_.required_real(element, "height", kCylinderSize);
+    if (reader_.boolean(element, "movable", false)) {
+      reader_.fail_attribute(element, "movable", "movable cylinders are not supported", "false: cylinders are static");
+    }
+    const XMLElement& body = reader_.required_child(element, "body");
+    reader_.allow_attributes(body, {"position", "orientation"});
+    reader_.allow_no_children(body);
+    cylinder.position = reader_.required_vector3(body, "position", "x,y,z");
+    read_yaw(body, "cylinder");  // a cylinder looks the same at any yaw; pitch and roll are still refused
+    return cylinder;
+  }
+
   // <arena size="x,y,z" center="x,y,z"> boxes, robots and distributes </arena>
   void read_arena(const XMLElement& arena) {
     reader_.allow_attributes(arena, {"size", "center"});
@@ -351,6 +515,7 @@ class Loader {
     def.center = reader_.optional_vector3(arena, "center", "x,y,z").value_or(def.center);
 
     std::uint64_t robot_count = 0;
+    bool floor_seen = false;
     for (const XMLElement* entity = arena.FirstChildElement(); entity != nullptr;
          entity = entity->NextSiblingElement()) {
       const std::string name = entity->Name();
@@ -360,6 +525,16 @@ class Loader {
         }
         def.boxes.push_back(read_box(*entity));
         id_claims_.push_back({def.boxes.back().id, entity, "entity"});
+      } else if (name == "cylinder") {
+        if (def.cylinders.size() == kMaxBoxes) {
+          reader_.fail(*entity, "too many cylinders", "at most " + std::to_string(kMaxBoxes) + " per arena");
+        }
+        def.cylinders.push_back(read_cylinder(*entity));
+        id_claims_.push_back({def.cylinders.back().id, entity, "entity"});
+      } else if (name == "floor") {
+        if (floor_seen) reader_.fail(*entity, "a second <floor>", "at most one <floor> per arena");
+        floor_seen = true;
+        read_floor(*entity);
       } else if (robot_kind_from_string(name)) {
         count_robots(*entity, nullptr, robot_count, 1);
         entries_.push_back(read_fixed_robot(*entity));
@@ -372,7 +547,7 @@ class Loader {
         entries_.push_back(std::move(distribution));
       } else {
         reader_.fail(*entity, "unknown entity " + quoted(name) + " in <arena>",
-                     "one of: foot-bot, eye-bot, box, distribute");
+                     "one of: foot-bot, eye-bot, box, cylinder, floor, distribute");
       }
     }
     if (entries_.empty()) {
@@ -785,6 +960,9 @@ class Loader {
       case Obstruction::Kind::Box:
         return {"overlaps box " + quoted(arena.boxes[obstruction.index].id),
                 "a robot's footprint must be clear of boxes"};
+      case Obstruction::Kind::Cylinder:
+        return {"overlaps cylinder " + quoted(arena.cylinders[obstruction.index].id),
+                "a robot's footprint must be clear of cylinders"};
       case Obstruction::Kind::Robot: {
         const RobotDef& other = occupancy.placed(obstruction.index);
         return {"overlaps " + std::string(to_string(other.kind)) + " " + quoted(other.id) + " at " +
@@ -827,7 +1005,7 @@ class Loader {
         for (std::uint64_t trial = 0; trial < distribution->max_trials; ++trial) {
           // Each draw is tested against every box: a file with many boxes and draws that seldom fit could keep
           // every process that loads it busy for hours, so the whole placement has a budget.
-          placement_work += 1 + scenario_.arena.boxes.size();
+          placement_work += 1 + scenario_.arena.boxes.size() + scenario_.arena.cylinders.size();
           if (placement_work > kMaxPlacementWork) {
             reader_.fail_attribute(*distribution->entity, "quantity",
                                    "placement takes too long: more than " + std::to_string(kMaxPlacementWork) +

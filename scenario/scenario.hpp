@@ -34,6 +34,34 @@ struct ExperimentDef {
   std::uint64_t random_seed = 0;
 };
 
+// An RGB colour as ARGoS writes it: a name (black, white, red, green, blue, yellow, magenta, cyan, orange, brown,
+// purple, gray10 ... gray90) or "r,g,b" with integers in [0, 255].
+struct Color {
+  std::uint8_t r = 0, g = 0, b = 0;
+  bool operator==(const Color& o) const { return r == o.r && g == o.g && b == o.b; }
+};
+// ARGoS's CColor names; nullopt for any other name.
+std::optional<Color> color_from_name(const std::string& name);
+// Every name color_from_name knows, in the order --list prints them.
+const std::vector<std::string>& color_names();
+
+// <sensors><footbot_motor_ground noise_level="0"/></sensors> in a controller: the 4 motor ground sensors.
+// ARGoS's noise: uniform in [-noise_level, noise_level] added to each reading, then clamped to [0, 1].
+struct GroundSensorDef {
+  double noise_level = 0.0;       // [0, 1]
+};
+
+// <sensors><colored_blob_omnidirectional_camera range="0.56" check_occlusions="true"/></sensors>: blobs of the
+// other foot-bots' lit LEDs within `range` (horizontal, from the robot's centre). Off unless listed: it is the
+// most expensive sensor per robot.
+struct OmnidirectionalCameraDef {
+  bool enabled = false;           // listed in the controller's <sensors>
+  // m, (0, 10]. ARGoS derives the range from its camera's aperture: tan(70 deg) (0.2887 - 0.085) for the foot-bot
+  // (camera 0.2887 m above the floor, LED ring at 0.085 m) = 0.56 m.
+  double range = 0.56;
+  bool check_occlusions = true;   // a body or wall between the camera and an LED hides the LED
+};
+
 // <controllers><NAME id=".."><params a="1" b="2"/></NAME></controllers>
 // NAME is the controller's registered name (swarm_agent --list); params are passed to it verbatim as strings
 // and validated by the controller registry.
@@ -44,6 +72,9 @@ struct ControllerDef {
   // ARGoS device names from <sensors>/<actuators>, in file order (e.g. "positioning", "range_and_bearing").
   std::vector<std::string> sensors;
   std::vector<std::string> actuators;
+  // Parameters of the devices the world simulates differently per robot (read from their <sensors> elements).
+  GroundSensorDef ground;
+  OmnidirectionalCameraDef camera;
 };
 
 // Impairment of one direction of one robot's link between its agent and the world (see
@@ -79,10 +110,43 @@ struct BoxDef {
   double yaw = 0.0;
 };
 
+// A static cylinder: <cylinder id=".." radius=".." height=".." movable="false"><body position="x,y,z"/></cylinder>
+struct CylinderDef {
+  std::string id;
+  Eigen::Vector3d position{0, 0, 0};  // centre of the bottom face
+  double radius = 0.1;                // m, (0, 10000]
+  double height = 0.5;                // m, (0, 10000]
+};
+
+// One marker painted on the floor; markers are painted in file order, a later one over an earlier one.
+//   <circle center="x,y" radius="r" color=".."/>
+//   <rectangle center="x,y" size="w,h" orientation="yaw_degrees" color=".."/>
+//   <line from="x,y" to="x,y" width="w" color=".."/>         (a rectangle of width w from `from` to `to`)
+struct FloorMarkerDef {
+  enum class Shape { Circle, Rectangle, Line };
+  Shape shape = Shape::Circle;
+  Eigen::Vector2d center{0, 0};       // circle, rectangle
+  double radius = 0;                  // circle, m
+  Eigen::Vector2d size{0, 0};         // rectangle (x, y) extents, m
+  double yaw = 0;                     // rectangle, rad
+  Eigen::Vector2d from{0, 0}, to{0, 0};  // line
+  double width = 0;                   // line, m
+  Color color;
+};
+
+// <arena><floor id="floor" color="white"> markers </floor></arena>: what the ground sensors read. The floor
+// is `color` everywhere no marker covers (ARGoS's floor entity, drawn from this description instead of an image).
+struct FloorDef {
+  Color color{255, 255, 255};
+  std::vector<FloorMarkerDef> markers;
+};
+
 struct ArenaDef {
   Eigen::Vector3d size{10, 10, 3};    // m
   Eigen::Vector3d center{0, 0, 0};
   std::vector<BoxDef> boxes;
+  std::vector<CylinderDef> cylinders;
+  FloorDef floor;
 };
 
 // <media><range_and_bearing id=".." check_occlusions="true" noise_std_dev="0" packet_drop_prob="0"/></media>

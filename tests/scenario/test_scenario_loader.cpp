@@ -682,7 +682,7 @@ TEST(ScenarioErrors, UnknownRobotKind) {
   Xml xml;
   xml.arena = R"(<kilobot id="k0"><body position="0,0,0"/><controller config="sdl"/></kilobot>)";
   expect_error(xml, {"test.argos: /argos-configuration/arena/kilobot: unknown entity 'kilobot' in <arena> "
-                     "(one of: foot-bot, eye-bot, box, distribute)"});
+                     "(one of: foot-bot, eye-bot, box, cylinder, floor, distribute)"});
   xml.arena = R"(<distribute><position method="constant" values="0,0,0"/><orientation method="constant" values="0,0,0"/>
       <entity quantity="1"><kilobot id="k"/></entity></distribute>)";
   expect_error(xml, {"/argos-configuration/arena/distribute/entity/kilobot: unknown element 'kilobot' in <entity> "
