@@ -5,6 +5,8 @@ add_library(swarm_world_models STATIC
   sensors/obstacles.cpp
   sensors/proximity.cpp
   sensors/positioning.cpp
+  sensors/ground.cpp
+  sensors/omnidirectional_camera.cpp
   media/rab_medium.cpp)
 target_include_directories(swarm_world_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_world_models PUBLIC Eigen3::Eigen PRIVATE swarm_warnings)
@@ -13,7 +15,9 @@ target_link_libraries(swarm_world_models PUBLIC Eigen3::Eigen PRIVATE swarm_warn
 # with a profile. Still no DDS: the benchmarks and the in-process tests drive it directly.
 add_library(swarm_world_sim STATIC
   physics/ground_physics.cpp
-  world.cpp)
+  world.cpp
+  catalog.cpp
+  server/led_log.cpp)
 target_include_directories(swarm_world_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_world_sim PUBLIC swarm_world_models swarm_scenario box2d::box2d spdlog::spdlog
   PRIVATE swarm_warnings)

@@ -1,5 +1,6 @@
 #include "world/world.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -33,6 +34,35 @@ RabMediumParams rab_params(const scenario::RabMediumDef& def) {
   return params;
 }
 
+Floor floor_from(const scenario::FloorDef& def) {
+  Floor floor;
+  floor.brightness = color_brightness(def.color.r, def.color.g, def.color.b);
+  for (const scenario::FloorMarkerDef& m : def.markers) {
+    FloorMarker marker;
+    marker.brightness = color_brightness(m.color.r, m.color.g, m.color.b);
+    switch (m.shape) {
+      case scenario::FloorMarkerDef::Shape::Circle:
+        marker.shape = FloorMarker::Shape::Circle;
+        marker.center = m.center;
+        marker.radius = m.radius;
+        break;
+      case scenario::FloorMarkerDef::Shape::Rectangle:
+        marker.shape = FloorMarker::Shape::Rectangle;
+        marker.center = m.center;
+        marker.half_extents = m.size / 2.0;
+        marker.yaw = m.yaw;
+        break;
+      case scenario::FloorMarkerDef::Shape::Line:
+        marker.shape = FloorMarker::Shape::Line;
+        marker.from = m.from;
+        marker.to = m.to;
+        marker.width = m.width;
+        break;
+    }
+    floor.markers.push_back(marker);
+  }
+  return floor;
+}
 
 }  // namespace
 
@@ -113,9 +143,10 @@ World::World(const scenario::Scenario& scenario, const WorldParams& params)
     : scenario_(scenario),
       params_(params),
       tick_period_(1.0 / scenario.experiment.ticks_per_second),
-      ground_(params.ground, params.drive, scenario.arena.boxes),
+      ground_(params.ground, params.drive, scenario.arena.boxes, scenario.arena.cylinders),
       proximity_ring_(make_proximity_ring(params.proximity)),
       obstacles_(std::max(1.0, params.proximity.range + params.proximity.body_radius)),
+      floor_(floor_from(scenario.arena.floor)),
       rab_(rab_params(scenario.rab), mix_seed(scenario.experiment.random_seed, 1)) {
   if (params.threads < 1 || params.threads > 256) {
     throw std::invalid_argument("WorldParams::threads = " + std::to_string(params.threads) +
@@ -128,6 +159,20 @@ World::World(const scenario::Scenario& scenario, const WorldParams& params)
     slot.kind = def.kind;
     if (def.kind == scenario::RobotKind::FootBot) {
       slot.engine_index = ground_.add_foot_bot(def.position.x(), def.position.y(), def.yaw);
+      // Streams 2 + i: after the medium's stream 1, one per robot.
+      slot.ground_rng.seed(mix_seed(scenario.experiment.random_seed, 2 + robots_.size()));
+      slot.ground = params_.ground_sensor;
+      if (const scenario::ControllerDef* controller = scenario_.find_controller(def.controller)) {
+        slot.ground.noise_level = controller->ground.noise_level;
+        slot.camera_enabled = controller->camera.enabled;
+        slot.camera.range = controller->camera.range;
+        slot.camera.check_occlusions = controller->camera.check_occlusions;
+        slot.camera.elevation = params_.camera_elevation;
+      }
+      if (slot.camera_enabled) {
+        any_camera_ = true;
+        camera_reach_ = std::max(camera_reach_, slot.camera.range + params_.led_ring.radius);
+      }
     } else {
       AirframeState air;
       air.position = def.position;
@@ -179,6 +224,7 @@ void World::set_alive(std::size_t robot, bool alive) {
     // Safe stop: a foot-bot's motors stop; an eye-bot lands where it is.
     slot.wheels = WheelSpeeds{};
     slot.setpoint.mode = AirframeMode::Land;
+    slot.leds = LedColors{};
   }
 }
 
@@ -261,6 +307,14 @@ void World::sense() {
     shape.z_max = box.position.z() + box.size.z();
     obstacles_.add_box(shape);
   }
+  for (const auto& cylinder : scenario_.arena.cylinders) {
+    CircleShape shape;
+    shape.center = cylinder.position.head<2>();
+    shape.radius = cylinder.radius;
+    shape.z_min = cylinder.position.z();
+    shape.z_max = cylinder.position.z() + cylinder.height;
+    obstacles_.add_circle(shape);  // owner -1: never ignored, like a box
+  }
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const RobotPose p = pose(i);
     CircleShape circle;
@@ -278,17 +332,28 @@ void World::sense() {
     obstacles_.add_circle(circle);
   }
   obstacles_.build_index();
+  if (any_camera_) gather_led_emitters();
 
-  // Each robot's readings are its own (the obstacle set is only read): robots may be sensed in parallel.
+  // Each robot's readings are its own (the obstacle set and the emitters are only read, each robot draws from
+  // its own noise stream): robots may be sensed in parallel.
   parallel_for(robots_.size(), [this](std::size_t begin, std::size_t end) {
+    std::vector<const LedEmitter*> candidates;
     for (std::size_t i = begin; i < end; ++i) {
       const RobotPose p = pose(i);
       if (robots_[i].kind == scenario::RobotKind::FootBot) {
         FootBotSenses& senses = foot_bot_senses_[i];
+        RobotSlot& slot = robots_[i];
+        const Eigen::Vector2d position(p.x, p.y);
         senses.pose = p;
-        senses.proximity = sense_proximity(proximity_ring_, obstacles_, Eigen::Vector2d(p.x, p.y), p.yaw,
-                                           static_cast<std::int32_t>(i));
-        senses.ground.fill(1.0);  // uniform white floor: floor colours and markers are not modelled yet
+        senses.proximity = sense_proximity(proximity_ring_, obstacles_, position, p.yaw, static_cast<std::int32_t>(i));
+        senses.ground = sense_ground(slot.ground, floor_, position, p.yaw, slot.ground_rng);
+        if (slot.camera_enabled) {
+          candidates.clear();
+          emitter_grid_.query(position, slot.camera.range + params_.led_ring.radius,
+                              [&](std::int32_t e) { candidates.push_back(&emitters_[static_cast<std::size_t>(e)]); });
+          sense_omnidirectional_camera(slot.camera, params_.led_ring, position, p.yaw, static_cast<std::int32_t>(i),
+                                       candidates, obstacles_, senses.camera);
+        }
       } else {
         EyeBotSenses& senses = eye_bot_senses_[i];
         const AirframeState& air = airframes_[robots_[i].engine_index];
@@ -298,6 +363,24 @@ void World::sense() {
       }
     }
   });
+}
+
+// The foot-bots a camera can see this tick: those with at least one LED lit.
+void World::gather_led_emitters() {
+  emitters_.clear();
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const RobotSlot& slot = robots_[i];
+    if (slot.kind != scenario::RobotKind::FootBot) continue;
+    if (std::all_of(slot.leds.begin(), slot.leds.end(), [](std::uint8_t v) { return v == 0; })) continue;
+    const RobotPose p = pose(i);
+    LedEmitter emitter;
+    emitter.position = Eigen::Vector2d(p.x, p.y);
+    emitter.yaw = p.yaw;
+    emitter.rgb = slot.leds;
+    emitter.owner = static_cast<std::int32_t>(i);
+    emitters_.push_back(emitter);
+  }
+  emitter_grid_.build(emitters_, camera_reach_);
 }
 
 void World::parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) {

@@ -20,7 +20,9 @@
 #include "world/models/eye_bot_airframe.hpp"
 #include "world/models/foot_bot_drive.hpp"
 #include "world/physics/ground_physics.hpp"
+#include "world/sensors/ground.hpp"
 #include "world/sensors/obstacles.hpp"
+#include "world/sensors/omnidirectional_camera.hpp"
 #include "world/sensors/proximity.hpp"
 
 namespace swarm::world {
@@ -56,7 +58,8 @@ struct RobotPose {
 struct FootBotSenses {
   RobotPose pose;
   ProximityScan proximity;
-  std::array<double, 4> ground{};
+  GroundScan ground{};
+  std::vector<Blob> camera;  // empty unless the robot's controller lists the omnidirectional camera
 };
 
 struct EyeBotSenses {
@@ -70,6 +73,9 @@ struct WorldParams {
   GroundPhysicsParams ground;
   EyeBotAirframeParams airframe = default_eye_bot_airframe();
   ProximityParams proximity = default_proximity();
+  GroundSensorParams ground_sensor = default_ground_sensor();  // noise_level comes from the scenario, per robot
+  LedRingParams led_ring = default_led_ring();
+  double camera_elevation = default_omnidirectional_camera().elevation;
   double foot_bot_height = 0.146;   // m, body height (occludes range-and-bearing below it)
   double foot_bot_rab_height = 0.1; // m, height of the foot-bot's range-and-bearing ring
   double eye_bot_height = 0.2;      // m, vertical extent of an eye-bot's body around its centre
@@ -95,7 +101,7 @@ class World {
   // Stage 1 inputs, held until changed: a robot without a new command keeps its last one.
   void set_command(std::size_t robot, const FootBotCommandIn& command);
   void set_command(std::size_t robot, const EyeBotCommandIn& command);
-  // A dead robot's agent is gone: its wheels stop, an eye-bot holds its position and lands.
+  // A dead robot's agent is gone: its wheels stop, an eye-bot holds its position and lands, its LEDs go off.
   void set_alive(std::size_t robot, bool alive);
   bool alive(std::size_t robot) const { return robots_[robot].alive; }
 
@@ -129,11 +135,16 @@ class World {
     LedColors leds{};
     AirframeSetpoint setpoint;   // eye-bots
     WheelSpeeds wheels;          // foot-bots, commanded
+    GroundSensorParams ground;   // foot-bots
+    std::mt19937_64 ground_rng;  // its own stream, so noise does not depend on the threads
+    OmnidirectionalCameraParams camera;
+    bool camera_enabled = false;
   };
 
   void apply_commands();
   void step_physics();
   void sense();
+  void gather_led_emitters();
   void deliver_media();
   // body(begin, end) over [0, count), split between the pool's threads (or all here without a pool).
   void parallel_for(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body);
@@ -147,6 +158,11 @@ class World {
   std::vector<AirframeState> airframes_;
   ProximityRing proximity_ring_;
   ObstacleSet obstacles_;
+  Floor floor_;
+  bool any_camera_ = false;
+  double camera_reach_ = 0;            // longest camera range, m
+  std::vector<LedEmitter> emitters_;   // foot-bots with a lit LED, this tick
+  EmitterGrid emitter_grid_;
   RabMedium rab_;
   std::vector<RabDevice> rab_devices_;
   std::vector<std::vector<RabPacketOut>> rab_inbox_;

@@ -9,3 +9,8 @@ swarm_add_test(test_rab_medium SOURCES test_rab_medium.cpp LIBS swarm_world_mode
 # world simulation tests (lead)
 swarm_add_test(test_impairment SOURCES test_impairment.cpp LIBS swarm_world_models)
 swarm_add_test(test_world SOURCES test_world.cpp LIBS swarm_world_sim)
+
+# issue 3: floor and ground sensors, omnidirectional camera, the world's devices, --list, leds.csv
+swarm_add_test(test_ground SOURCES test_ground.cpp LIBS swarm_world_models)
+swarm_add_test(test_omnidirectional_camera SOURCES test_omnidirectional_camera.cpp LIBS swarm_world_models)
+swarm_add_test(test_world_devices SOURCES test_world_devices.cpp LIBS swarm_world_sim)

@@ -53,7 +53,8 @@ WheelSpeeds GroundPhysics::cached_step_wheels(const WheelSpeeds& current, const 
 }
 
 GroundPhysics::GroundPhysics(const GroundPhysicsParams& params, const FootBotDriveParams& drive,
-                             const std::vector<scenario::BoxDef>& boxes)
+                             const std::vector<scenario::BoxDef>& boxes,
+                             const std::vector<scenario::CylinderDef>& cylinders)
     : params_(params), drive_(drive), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
   world_->SetContactListener(&contacts_);
   // Top view, no gravity: the floor carries the robots, rolling friction lives in the wheel model.
@@ -65,6 +66,18 @@ GroundPhysics::GroundPhysics(const GroundPhysicsParams& params, const FootBotDri
     b2Body* body = world_->CreateBody(&def);
     b2PolygonShape shape;
     shape.SetAsBox(static_cast<float>(box.size.x() / 2), static_cast<float>(box.size.y() / 2));
+    b2FixtureDef fixture;
+    fixture.shape = &shape;
+    fixture.friction = static_cast<float>(params_.friction);
+    body->CreateFixture(&fixture);
+  }
+  for (const auto& cylinder : cylinders) {
+    b2BodyDef def;
+    def.type = b2_staticBody;
+    def.position.Set(static_cast<float>(cylinder.position.x()), static_cast<float>(cylinder.position.y()));
+    b2Body* body = world_->CreateBody(&def);
+    b2CircleShape shape;
+    shape.m_radius = static_cast<float>(cylinder.radius);
     b2FixtureDef fixture;
     fixture.shape = &shape;
     fixture.friction = static_cast<float>(params_.friction);

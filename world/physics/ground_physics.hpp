@@ -1,5 +1,5 @@
 #pragma once
-// Ground physics: Box2D 2.4 bodies for the foot-bots (dynamic circles) and the arena's boxes (static), with
+// Ground physics: Box2D 2.4 bodies for the foot-bots (dynamic circles) and the arena's boxes and cylinders (static), with
 // each foot-bot driven through its wheel dynamics (world/models/foot_bot_drive.hpp) inside every Box2D
 // sub-step. The wheels give the chassis velocity of eq. (5); Box2D then resolves contacts, so robots push
 // each other and stop at walls instead of passing through.
@@ -30,7 +30,8 @@ struct FootBotBodyState {
 class GroundPhysics {
  public:
   GroundPhysics(const GroundPhysicsParams& params, const FootBotDriveParams& drive,
-                const std::vector<scenario::BoxDef>& boxes);
+                const std::vector<scenario::BoxDef>& boxes,
+                const std::vector<scenario::CylinderDef>& cylinders = {});
   ~GroundPhysics();
   GroundPhysics(const GroundPhysics&) = delete;
   GroundPhysics& operator=(const GroundPhysics&) = delete;

@@ -15,7 +15,7 @@ struct CircleShape {
   Eigen::Vector2d center{0, 0};
   double radius = 0;
   double z_min = 0, z_max = 0;   // vertical extent, m
-  std::int32_t owner = -1;       // robot index, or -1
+  std::int32_t owner = -1;       // robot index, or -1 (a cylinder of the arena)
 };
 
 struct BoxShape {
@@ -28,7 +28,7 @@ struct BoxShape {
 struct RayHit {
   bool hit = false;
   double distance = std::numeric_limits<double>::infinity();  // along the ray from its origin
-  std::int32_t owner = -1;                                    // robot index for circles, -1 for boxes
+  std::int32_t owner = -1;                                    // robot index for robots, -1 for boxes and cylinders
 };
 
 class ObstacleSet;

@@ -9,6 +9,7 @@
 
 #include "idl/participant.hpp"
 #include "scenario/scenario.hpp"
+#include "world/catalog.hpp"
 #include "world/server/world_server.hpp"
 
 namespace {
@@ -27,7 +28,10 @@ int main(int argc, char** argv) {
   int domain = swarm::wire::default_domain();
   double startup_timeout = 60;
   std::string log_level = "info";
-  app.add_option("--scenario", scenario_path, "scenario file (.argos)")->required();
+  bool list = false;
+  app.add_flag("--list", list, "print the robot kinds, entities, sensors, actuators and media this world knows, "
+                               "with their parameters and defaults, and exit");
+  app.add_option("--scenario", scenario_path, "scenario file (.argos)");
   app.add_option("--out", out_dir, "output directory for poses.csv and world_result.json");
   app.add_option("--mode", mode, "lockstep or realtime (default: the scenario's)");
   app.add_option("--duration", duration, "simulated seconds (default: the scenario's length)");
@@ -36,6 +40,14 @@ int main(int argc, char** argv) {
   app.add_option("--startup-timeout", startup_timeout, "wall seconds to wait for all agents");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
+  if (list) {
+    std::cout << swarm::world::list_known();
+    return 0;
+  }
+  if (scenario_path.empty()) {
+    std::cerr << "swarm_world: error: --scenario is required (or --list)\n";
+    return 2;
+  }
 
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [world] [%l] %v");

@@ -23,6 +23,7 @@
 #include "idl/participant.hpp"
 #include "idl/qos.hpp"
 #include "idl/topics.hpp"
+#include "world/server/led_log.hpp"
 #include "world/server/pose_log.hpp"
 #include "world/world.hpp"
 
@@ -173,6 +174,17 @@ void fill_rab(const std::vector<RabPacketOut>& inbox, std::vector<msg::RabPacket
   }
 }
 
+void fill_camera(const std::vector<Blob>& blobs, std::vector<msg::Blob>& out) {
+  out.resize(blobs.size());
+  for (std::size_t b = 0; b < blobs.size(); ++b) {
+    out[b].r(blobs[b].r);
+    out[b].g(blobs[b].g);
+    out[b].b(blobs[b].b);
+    out[b].distance(static_cast<float>(blobs[b].distance));
+    out[b].angle(static_cast<float>(blobs[b].angle));
+  }
+}
+
 class Server {
  public:
   Server(const scenario::Scenario& scenario, const ServerOptions& options)
@@ -230,6 +242,8 @@ class Server {
                                                                      scenario_.experiment.ticks_per_second));
     PoseLog poses(options_.out_dir + "/poses.csv");
     poses.append(world_);
+    LedLog leds(options_.out_dir + "/leds.csv");
+    leds.append(world_);
     start_ = Clock::now();
     last_status_ = start_;
     spdlog::info("all {} agents connected; running {} ticks in {} mode", world_.robot_count(),
@@ -260,6 +274,7 @@ class Server {
       world_.profile().publish = publish_ms;
       accumulate_profile();
       if (world_.tick() % static_cast<std::uint32_t>(scenario_.cosim.log_every) == 0) poses.append(world_);
+      leds.append(world_);
       maybe_publish_status(false);
     }
     {
@@ -267,6 +282,7 @@ class Server {
       barrier_.closed = true;  // agents leave from now on; that is the end of the run, not an event in it
     }
     poses.flush();
+    leds.flush();
     wall_seconds_ = seconds_between(start_, Clock::now());
     maybe_publish_status(true);
     write_result(completed);
@@ -348,6 +364,7 @@ class Server {
         }
         for (std::size_t g = 0; g < out.ground().size(); ++g) out.ground()[g] = static_cast<float>(senses.ground[g]);
         fill_rab(world_.rab_inbox(i), out.rab());
+        fill_camera(senses.camera, out.camera());
         out.owner(owners_[i]);
         foot_bot_writers_[i]->write(out);
       } else {
