@@ -36,19 +36,29 @@ struct Rgb {
   std::uint8_t r = 0, g = 0, b = 0;
 };
 
+// One blob of the omnidirectional camera (ARGoS CCI_ColoredBlobOmnidirectionalCameraSensor::SBlob): a lit LED
+// of another robot. Unlike ARGoS (cm), the distance is in metres.
+struct BlobReading {
+  Rgb color;
+  double distance = 0;  // m, horizontal, from the robot's centre
+  double angle = 0;     // rad, robot frame, counter-clockwise from the heading
+};
+
 struct FootBotReadings {
   std::uint32_t tick = 0;
   double time = 0;                                    // simulated s
   Pose2 pose;                                         // positioning sensor
   std::array<ProximityReading, kProximitySensors> proximity{};
-  std::array<double, kGroundSensors> ground{};
+  std::array<double, kGroundSensors> ground{};         // floor brightness [0, 1]: front-left, back-left, back-right, front-right
   std::vector<RabReading> rab;
+  std::vector<BlobReading> camera;                    // nearest first; empty when the camera is not enabled
 };
 
 struct FootBotActions {
   double left_wheel_speed = 0;   // rad/s, alpha_2' (eq. 13)
   double right_wheel_speed = 0;  // rad/s, alpha_1': wheel 1 is the right wheel (eq. 5 turns CCW for a1' > a2')
   RabPayload rab_data{};
+  // LED i sits at 15 + 30 i degrees from the heading; all off (0, 0, 0) is invisible to cameras.
   std::array<Rgb, kLeds> leds{};
 };
 

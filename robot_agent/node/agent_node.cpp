@@ -79,6 +79,10 @@ FootBotReadings to_readings(const msg::FootBotSensors& in) {
   }
   for (std::size_t g = 0; g < kGroundSensors; ++g) out.ground[g] = in.ground()[g];
   out.rab = to_readings(in.rab());
+  out.camera.reserve(in.camera().size());
+  for (const msg::Blob& blob : in.camera()) {
+    out.camera.push_back(BlobReading{Rgb{blob.r(), blob.g(), blob.b()}, blob.distance(), blob.angle()});
+  }
   return out;
 }
 
