@@ -76,6 +76,27 @@ inline world::RabBytes diffusion_message(std::size_t robot, std::uint32_t tick) 
   return bytes;
 }
 
+// A robot whose controller lists the `leds` actuator lights all 12 LEDs, one colour per robot (never black):
+// the camera's worst case, every LED in range a blob.
+inline world::LedColors diffusion_leds(std::size_t robot) {
+  world::LedColors leds{};
+  for (std::size_t c = 0; c < leds.size(); c += 3) {
+    leds[c] = static_cast<std::uint8_t>(1 + robot % 255);
+    leds[c + 1] = static_cast<std::uint8_t>(robot / 255 % 256);
+    leds[c + 2] = 128;
+  }
+  return leds;
+}
+
+inline bool lists_leds(const scenario::Scenario& scenario, const scenario::RobotDef& robot) {
+  const scenario::ControllerDef* controller = scenario.find_controller(robot.controller);
+  if (controller == nullptr) return false;
+  for (const std::string& actuator : controller->actuators) {
+    if (actuator == "leds") return true;
+  }
+  return false;
+}
+
 // One control step of every live foot-bot from the readings of the current tick, set as the commands of the
 // next step() (the timing contract of world.hpp).
 inline void drive_diffusion(const DiffusionParams& params, world::World& world, double wheel_radius) {
@@ -84,6 +105,7 @@ inline void drive_diffusion(const DiffusionParams& params, world::World& world, 
     world::FootBotCommandIn command;
     command.wheels = diffusion_step(params, world.foot_bot_senses(i).proximity, wheel_radius);
     command.rab_data = diffusion_message(i, world.tick());
+    if (lists_leds(world.scenario(), world.robot(i))) command.leds = diffusion_leds(i);
     world.set_command(i, command);
   }
 }

@@ -105,6 +105,12 @@ std::uint64_t state_hash(const swarm::world::World& world) {
     hash.add(pose.yaw);
     if (world.robot(i).kind == swarm::scenario::RobotKind::FootBot) {
       for (double value : world.foot_bot_senses(i).proximity.value) hash.add(value);
+      // Nothing without a camera, so the hashes of camera-less runs are those of before the camera.
+      for (const swarm::world::Blob& blob : world.foot_bot_senses(i).camera) {
+        hash.add(blob.distance);
+        hash.add(blob.angle);
+        hash.add(blob.r);
+      }
     }
     for (const swarm::world::RabPacketOut& packet : world.rab_inbox(i)) {
       hash.add(packet.sender);

@@ -114,7 +114,15 @@ nlohmann::json arena_json(const scenario::Scenario& scenario) {
   for (const auto& box : scenario.arena.boxes) {
     boxes.push_back({{"id", box.id}, {"position", vec(box.position)}, {"size", vec(box.size)}, {"yaw", box.yaw}});
   }
-  return {{"size", vec(scenario.arena.size)}, {"center", vec(scenario.arena.center)}, {"boxes", boxes}};
+  nlohmann::json cylinders = nlohmann::json::array();
+  for (const auto& cylinder : scenario.arena.cylinders) {
+    cylinders.push_back({{"id", cylinder.id}, {"position", vec(cylinder.position)}, {"radius", cylinder.radius},
+                         {"height", cylinder.height}});
+  }
+  return {{"size", vec(scenario.arena.size)},
+          {"center", vec(scenario.arena.center)},
+          {"boxes", boxes},
+          {"cylinders", cylinders}};
 }
 
 nlohmann::json contacts_json(const Timeline& timeline) {

@@ -424,7 +424,9 @@ class Loader {
     return {x, y};
   }
 
-  // <floor id=".." color=".."> <circle/> <rectangle/> <line/> ... </floor>
+  // <floor id=".." color=".."> <circle/> <rectangle/> <line/> ... </floor>. ARGoS's floor takes an image or a
+  // loop function (source="image|loop_functions", pixels_per_meter); this one is described in the file itself:
+  // source may only say "markers", pixels_per_meter is accepted and means nothing (the markers are exact).
   void read_floor(const XMLElement& element) {
     reader_.allow_attributes(element, {"id", "color", "source", "pixels_per_meter"});
     if (const char* source = element.Attribute("source")) {

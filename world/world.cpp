@@ -159,11 +159,8 @@ World::World(const scenario::Scenario& scenario, const WorldParams& params)
     slot.kind = def.kind;
     if (def.kind == scenario::RobotKind::FootBot) {
       slot.engine_index = ground_.add_foot_bot(def.position.x(), def.position.y(), def.yaw);
-      // Streams 2 + i: after the medium's stream 1, one per robot.
-      slot.ground_rng.seed(mix_seed(scenario.experiment.random_seed, 2 + robots_.size()));
-      slot.ground = params_.ground_sensor;
       if (const scenario::ControllerDef* controller = scenario_.find_controller(def.controller)) {
-        slot.ground.noise_level = controller->ground.noise_level;
+        slot.ground_noise = controller->ground.noise_level;
         slot.camera_enabled = controller->camera.enabled;
         slot.camera.range = controller->camera.range;
         slot.camera.check_occlusions = controller->camera.check_occlusions;
@@ -186,6 +183,12 @@ World::World(const scenario::Scenario& scenario, const WorldParams& params)
       airframes_.push_back(air);
     }
     robots_.push_back(slot);
+  }
+  if (std::any_of(robots_.begin(), robots_.end(), [](const RobotSlot& r) { return r.ground_noise > 0; })) {
+    // Streams 2 + i: after the medium's stream 1, one per robot.
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      ground_rngs_.emplace_back(mix_seed(scenario_.experiment.random_seed, 2 + i));
+    }
   }
   foot_bot_senses_.resize(robots_.size());
   eye_bot_senses_.resize(robots_.size());
@@ -338,15 +341,18 @@ void World::sense() {
   // its own noise stream): robots may be sensed in parallel.
   parallel_for(robots_.size(), [this](std::size_t begin, std::size_t end) {
     std::vector<const LedEmitter*> candidates;
+    GroundSensorParams ground = params_.ground_sensor;
     for (std::size_t i = begin; i < end; ++i) {
       const RobotPose p = pose(i);
       if (robots_[i].kind == scenario::RobotKind::FootBot) {
         FootBotSenses& senses = foot_bot_senses_[i];
-        RobotSlot& slot = robots_[i];
+        const RobotSlot& slot = robots_[i];
         const Eigen::Vector2d position(p.x, p.y);
         senses.pose = p;
         senses.proximity = sense_proximity(proximity_ring_, obstacles_, position, p.yaw, static_cast<std::int32_t>(i));
-        senses.ground = sense_ground(slot.ground, floor_, position, p.yaw, slot.ground_rng);
+        ground.noise_level = slot.ground_noise;
+        senses.ground = sense_ground(ground, floor_, position, p.yaw,
+                                     ground_rngs_.empty() ? unused_rng_ : ground_rngs_[i]);
         if (slot.camera_enabled) {
           candidates.clear();
           emitter_grid_.query(position, slot.camera.range + params_.led_ring.radius,

@@ -135,10 +135,9 @@ class World {
     LedColors leds{};
     AirframeSetpoint setpoint;   // eye-bots
     WheelSpeeds wheels;          // foot-bots, commanded
-    GroundSensorParams ground;   // foot-bots
-    std::mt19937_64 ground_rng;  // its own stream, so noise does not depend on the threads
-    OmnidirectionalCameraParams camera;
+    double ground_noise = 0;     // foot-bots: noise_level of their ground sensors
     bool camera_enabled = false;
+    OmnidirectionalCameraParams camera;
   };
 
   void apply_commands();
@@ -159,6 +158,10 @@ class World {
   ProximityRing proximity_ring_;
   ObstacleSet obstacles_;
   Floor floor_;
+  // One noise stream per robot, so ground noise does not depend on the threads; empty when no robot's ground
+  // sensors are noisy (a 2.5 kB engine per robot is not worth carrying for nothing).
+  std::vector<std::mt19937_64> ground_rngs_;
+  std::mt19937_64 unused_rng_;  // handed to noiseless readings, which draw nothing
   bool any_camera_ = false;
   double camera_reach_ = 0;            // longest camera range, m
   std::vector<LedEmitter> emitters_;   // foot-bots with a lit LED, this tick

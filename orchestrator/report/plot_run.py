@@ -28,7 +28,7 @@ try:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.patches import Polygon, Rectangle
+    from matplotlib.patches import Circle, Polygon, Rectangle
     from matplotlib.ticker import MaxNLocator
 except ImportError:
     fail(f"matplotlib is not installed for {sys.executable or 'python3'} (apt-get install python3-matplotlib)")
@@ -127,6 +127,9 @@ def plot_trajectories(robots, summary, path):
                                linestyle=":", edgecolor="0.5", linewidth=1.0, zorder=0))
         for box in arena.get("boxes", []):
             draw_box(ax, box)
+        for cylinder in arena.get("cylinders", []):
+            ax.add_patch(Circle((cylinder["position"][0], cylinder["position"][1]), cylinder["radius"],
+                                facecolor="0.55", edgecolor="0.3", linewidth=0.8, zorder=1))
     foot = sorted(r for r in robots if robots[r]["kind"] == "foot-bot")
     eye = sorted(r for r in robots if robots[r]["kind"] == "eye-bot")
     styles = {

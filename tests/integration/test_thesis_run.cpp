@@ -87,8 +87,14 @@ TEST(ThesisRun, LockstepRerunsAreByteIdenticalAndTheSeedMatters) {
   }
   const std::string poses_a = read_file(a + "/poses.csv");
   ASSERT_GT(poses_a.size(), 1000u);
+  EXPECT_EQ(poses_a.rfind("time,tick,robot,kind,x,y,z,yaw,alive\n", 0), 0u);
   EXPECT_EQ(poses_a, read_file(b + "/poses.csv"));
   EXPECT_NE(poses_a, read_file(c + "/poses.csv"));
+  // The LEDs too (the line controller colours them by its spacing error, the eye-bots by their phase).
+  const std::string leds_a = read_file(a + "/leds.csv");
+  EXPECT_EQ(leds_a.rfind("time,tick,robot,led,r,g,b\n", 0), 0u);
+  EXPECT_NE(leds_a.find(",fb0,0,"), std::string::npos) << leds_a.substr(0, 500);
+  EXPECT_EQ(leds_a, read_file(b + "/leds.csv"));
 }
 
 TEST(ThesisRun, CtrlCStopsEverythingAndLeavesNothingBehind) {

@@ -60,6 +60,8 @@ TEST_F(SummaryOfSyntheticRun, KeepsEveryKeyAndAddsConvergence) {
   EXPECT_DOUBLE_EQ(s["foot_bot_contacts"]["distance"].get<double>(), 0.17);
   ASSERT_EQ(s["arena"]["boxes"].size(), 4u);
   EXPECT_EQ(s["arena"]["boxes"][0]["id"], "wall_north");
+  ASSERT_TRUE(s["arena"]["cylinders"].is_array());
+  EXPECT_TRUE(s["arena"]["cylinders"].empty());
   EXPECT_DOUBLE_EQ(s["arena"]["size"][0].get<double>(), 8.0);
 }
 

@@ -51,6 +51,10 @@ GroundSensorParams default_ground_sensor() { return GroundSensorParams{}; }
 GroundScan sense_ground(const GroundSensorParams& params, const Floor& floor, const Eigen::Vector2d& position,
                         double yaw, std::mt19937_64& rng) {
   GroundScan scan{};
+  if (floor.markers.empty() && params.noise_level <= 0) {
+    scan.fill(floor.brightness);  // a plain floor: no sensor can read anything else
+    return scan;
+  }
   const double c = std::cos(yaw);
   const double s = std::sin(yaw);
   for (std::size_t i = 0; i < scan.size(); ++i) {
