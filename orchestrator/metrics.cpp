@@ -150,4 +150,61 @@ LatticeMetrics lattice_metrics(const std::vector<Eigen::Vector2d>& points, doubl
   return m;
 }
 
+LeaderMetrics leader_metrics(const std::vector<Eigen::Vector2d>& points, std::optional<std::size_t> leader,
+                             double d0) {
+  if (points.size() < 2) throw std::invalid_argument("leader metrics need at least two robots");
+  if (!(d0 > 0)) throw std::invalid_argument("leader metrics need d0 > 0");
+  if (leader && *leader >= points.size()) throw std::invalid_argument("leader index out of range");
+  LeaderMetrics m;
+  m.robots = points.size();
+  const std::size_t n = points.size();
+  std::vector<std::vector<std::size_t>> linked_from(n);  // j -> the followers that link to j
+  double sum = 0;
+  std::size_t links = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (leader && i == *leader) continue;
+    // The nearest two others, ties to the lower index (a stable choice; a tie does not change the error).
+    std::vector<std::size_t> others;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j != i) others.push_back(j);
+    }
+    const std::size_t take = std::min<std::size_t>(2, others.size());
+    std::partial_sort(others.begin(), others.begin() + static_cast<long>(take), others.end(),
+                      [&](std::size_t a, std::size_t b) {
+                        const double da = (points[a] - points[i]).squaredNorm();
+                        const double db = (points[b] - points[i]).squaredNorm();
+                        return da < db || (da == db && a < b);
+                      });
+    for (std::size_t k = 0; k < take; ++k) {
+      const std::size_t j = others[k];
+      const double error = std::abs((points[j] - points[i]).norm() - d0) / d0;
+      sum += error;
+      m.max_link_error = std::max(m.max_link_error, error);
+      ++links;
+      linked_from[j].push_back(i);
+    }
+  }
+  if (links > 0) m.mean_link_error = sum / static_cast<double>(links);
+  const std::size_t followers = leader ? n - 1 : n;
+  if (!leader) {
+    m.detached_fraction = 1;
+    return m;
+  }
+  // Breadth-first from the leader, against the direction of the links: who links to someone who reaches it.
+  std::vector<bool> reached(n, false);
+  std::vector<std::size_t> queue = {*leader};
+  reached[*leader] = true;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    for (std::size_t j : linked_from[queue[head]]) {
+      if (!reached[j]) {
+        reached[j] = true;
+        queue.push_back(j);
+      }
+    }
+  }
+  const std::size_t attached = queue.size() - 1;
+  m.detached_fraction = followers == 0 ? 0.0 : static_cast<double>(followers - attached) / static_cast<double>(followers);
+  return m;
+}
+
 }  // namespace swarm::orchestrator

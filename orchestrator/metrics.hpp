@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -52,6 +53,23 @@ inline constexpr double kLatticeLinkFactor = 1.2;
 // Needs at least two points.
 LatticeMetrics lattice_metrics(const std::vector<Eigen::Vector2d>& points, double d0,
                                double link_factor = kLatticeLinkFactor);
+
+// Leader following, the mesh's second case: every follower links to its nearest and second-nearest robot, the
+// leader to no one. Judged from positions alone, so the links are the geometric nearest two, which is what the
+// followers' controller picks when no robot is hidden.
+struct LeaderMetrics {
+  std::size_t robots = 0;           // the leader included, when it is among the points
+  double mean_link_error = 0;       // mean |link - d0| / d0 over the followers' links
+  double max_link_error = 0;        // max |link - d0| / d0 over the followers' links
+  // Fraction of followers from which no chain of links reaches the leader, each step a follower's own link to
+  // one of its nearest two (the controller's hop count to the leader, kLostHops in leader_following.hpp):
+  // followers that formed up among themselves and stay behind. 1 when the leader is not among the points.
+  double detached_fraction = 0;
+};
+
+// `leader` indexes `points`, or is none when the leader is dead or absent. Needs at least two points.
+LeaderMetrics leader_metrics(const std::vector<Eigen::Vector2d>& points, std::optional<std::size_t> leader,
+                             double d0);
 
 // Every pair (i, j), i < j, of points closer than `distance` to each other, sorted. A uniform grid of cells
 // `distance` wide keeps it linear in the number of points for spread-out swarms.

@@ -88,6 +88,44 @@ nlohmann::json formation_metrics(const Trajectories& trajectories, const Timelin
           entry["angular_speed"] = mean_angular_speed(before, final_positions, spec.center, dt);
         }
       }
+    } else if (spec.kind == FormationKind::Leader) {
+      std::vector<Eigen::Vector2d> flat;
+      std::optional<std::size_t> leader;
+      std::vector<std::string> followers;
+      for (const auto& id : spec.robots) {
+        const std::vector<Eigen::Vector3d> p = positions(trajectories, {id}, -1);
+        if (p.empty()) continue;
+        if (id == spec.leader) {
+          leader = flat.size();
+        } else {
+          followers.push_back(id);
+        }
+        flat.push_back(p[0].head<2>());
+      }
+      const LeaderMetrics m = leader_metrics(flat, leader, spec.d0);
+      entry = {{"formation", "leader"},
+               {"robots", m.robots},
+               {"d0", spec.d0},
+               {"leader", spec.leader.empty() ? nlohmann::json(nullptr) : nlohmann::json(spec.leader)},
+               {"mean_link_error", m.mean_link_error},
+               {"max_link_error", m.max_link_error},
+               {"detached_fraction", m.detached_fraction}};
+      // How far the leader and the followers' centroid moved from the first logged tick to the last: a
+      // formation that keeps its links but stays behind has a small followers_travel.
+      const auto centroid = [](const std::vector<Eigen::Vector3d>& points) {
+        Eigen::Vector2d c(0, 0);
+        for (const auto& p : points) c += p.head<2>();
+        return Eigen::Vector2d(c / static_cast<double>(points.size()));
+      };
+      if (leader) {
+        const auto first = positions(trajectories, {spec.leader}, 0);
+        if (!first.empty()) entry["leader_travel"] = (flat[*leader] - first[0].head<2>()).norm();
+      }
+      const auto followers_first = positions(trajectories, followers, 0);
+      const auto followers_last = positions(trajectories, followers, -1);
+      if (!followers_first.empty() && followers_first.size() == followers_last.size()) {
+        entry["followers_travel"] = (centroid(followers_last) - centroid(followers_first)).norm();
+      }
     } else {
       std::vector<Eigen::Vector2d> flat;
       for (const auto& p : final_positions) flat.push_back(p.head<2>());

@@ -9,6 +9,7 @@
 
 #include "orchestrator/metrics.hpp"
 #include "robot_agent/control_interface/controller.hpp"
+#include "robot_agent/controllers/rab_protocol.hpp"
 
 namespace swarm::orchestrator {
 namespace {
@@ -56,8 +57,9 @@ bool in_band(const GroupTimeline& group, std::size_t sample) {
   return !group.band.empty();
 }
 
+// `leader`: the leader's index in `points` (leader groups), none when it is dead or absent.
 void measure(const FormationSpec& spec, const std::vector<Eigen::Vector3d>& points,
-             std::map<std::string, double>& values) {
+             std::optional<std::size_t> leader, std::map<std::string, double>& values) {
   values["robots"] = static_cast<double>(points.size());
   if (points.size() < 2) return;
   std::vector<Eigen::Vector2d> flat;
@@ -92,6 +94,13 @@ void measure(const FormationSpec& spec, const std::vector<Eigen::Vector3d>& poin
       values["loose_fraction"] = 1.0 - m.well_linked_fraction;
       break;
     }
+    case FormationKind::Leader: {
+      const LeaderMetrics m = leader_metrics(flat, leader, spec.d0);
+      values["link_error"] = m.mean_link_error;
+      values["max_link_error"] = m.max_link_error;
+      values["detached_fraction"] = m.detached_fraction;
+      break;
+    }
   }
 }
 
@@ -109,6 +118,8 @@ std::vector<std::string> metric_names(const FormationSpec& spec) {
     }
     case FormationKind::Lattice:
       return {"robots", "links", "link_error", "max_link_error", "well_linked_fraction", "loose_fraction"};
+    case FormationKind::Leader:
+      return {"robots", "link_error", "max_link_error", "detached_fraction"};
   }
   return {};
 }
@@ -126,6 +137,7 @@ const char* to_string(FormationKind kind) {
     case FormationKind::Line: return "line";
     case FormationKind::Circle: return "circle";
     case FormationKind::Lattice: return "lattice";
+    case FormationKind::Leader: return "leader";
   }
   return "?";
 }
@@ -145,6 +157,9 @@ std::map<std::string, double> band_of(const FormationSpec& spec, const Threshold
     }
     case FormationKind::Lattice:
       return {{"link_error", thresholds.lattice_link_error}, {"loose_fraction", thresholds.lattice_loose_fraction}};
+    case FormationKind::Leader:
+      return {{"max_link_error", thresholds.leader_link_error},
+              {"detached_fraction", thresholds.leader_detached_fraction}};
   }
   return {};
 }
@@ -161,6 +176,8 @@ std::vector<FormationSpec> formation_specs(const scenario::Scenario& scenario) {
       spec.kind = FormationKind::Circle;
     } else if (def.name == "spring_damper_lattice") {
       spec.kind = FormationKind::Lattice;
+    } else if (def.name == "spring_damper_leader") {
+      spec.kind = FormationKind::Leader;
     } else {
       continue;
     }
@@ -174,6 +191,16 @@ std::vector<FormationSpec> formation_specs(const scenario::Scenario& scenario) {
     if (def.name == "eye_bot_circle") spec.altitude = param_or(params, "altitude", 0.0);
     for (const auto& robot : scenario.robots) {
       if (robot.controller == def.id) spec.robots.push_back(robot.id);
+    }
+    if (spec.kind == FormationKind::Leader) {
+      const int leader_index = static_cast<int>(std::lround(param_or(params, "leader_id", 0.0)));
+      for (const auto& id : spec.robots) {
+        try {
+          if (agent::rab::robot_index(id) == leader_index) spec.leader = id;
+        } catch (const agent::ParameterError&) {
+          // An id without an index cannot be the leader (its agent refuses to start anyway).
+        }
+      }
     }
     specs.push_back(std::move(spec));
   }
@@ -194,14 +221,16 @@ Timeline compute_timeline(const std::vector<FormationSpec>& specs, const Traject
     for (const auto& name : metric_names(spec)) group.series[name].reserve(samples.size());
     for (std::size_t i : samples) {
       std::vector<Eigen::Vector3d> points;
+      std::optional<std::size_t> leader;
       for (const auto& id : spec.robots) {
         const auto it = rows.find(id);
         if (it == rows.end() || it->second[i] == nullptr || !it->second[i]->alive) continue;
         const PoseRow& p = *it->second[i];
+        if (!spec.leader.empty() && id == spec.leader) leader = points.size();
         points.emplace_back(p.x, p.y, p.z);
       }
       std::map<std::string, double> values;
-      measure(spec, points, values);
+      measure(spec, points, leader, values);
       group.times.push_back(trajectories.times[i]);
       group.ticks.push_back(trajectories.ticks[i]);
       for (auto& [name, series] : group.series) {

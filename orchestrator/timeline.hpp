@@ -16,8 +16,8 @@
 
 namespace swarm::orchestrator {
 
-enum class FormationKind { Line, Circle, Lattice };
-const char* to_string(FormationKind kind);  // "line", "circle", "lattice"
+enum class FormationKind { Line, Circle, Lattice, Leader };
+const char* to_string(FormationKind kind);  // "line", "circle", "lattice", "leader"
 
 // One formation group: the robots driven by one controller definition, and what they should form.
 struct FormationSpec {
@@ -29,10 +29,12 @@ struct FormationSpec {
   Eigen::Vector2d center{0, 0};      // circle
   double radius = 0;                 // m, circle target; 0 = none (no radius_error metric)
   std::optional<double> altitude;    // m, circle target altitude; none for a foot-bot circle
+  std::string leader;                // leader following: the leader's robot id; empty = none in the group
 };
 
 // The groups of a scenario: "spring_damper_line" -> line, "eye_bot_circle" and "spring_damper_circle" ->
-// circle (the latter without altitude), "spring_damper_lattice" -> lattice. Other controllers form nothing
+// circle (the latter without altitude), "spring_damper_lattice" -> lattice, "spring_damper_leader" -> leader
+// (the leader is the group's robot whose id ends in the controller's leader_id). Other controllers form nothing
 // to measure. Parameters are resolved through the controller registry (defaults for missing ones).
 std::vector<FormationSpec> formation_specs(const scenario::Scenario& scenario);
 
@@ -52,6 +54,10 @@ struct Thresholds {
   // alone is small as soon as a few robots pair up, long before there is a lattice. 0.05: every robot of a
   // swarm of up to 20, all but 5% of a bigger one.
   double lattice_loose_fraction = 0.05;
+  // Leader following: the worst of the followers' links (to their nearest and second-nearest robot), as the
+  // closed-loop test of the controller judges it, and no follower cut off from the leader.
+  double leader_link_error = 0.10;         // max, fraction of d0
+  double leader_detached_fraction = 0.05;  // of the followers
 };
 Thresholds default_thresholds();
 

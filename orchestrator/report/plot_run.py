@@ -39,6 +39,7 @@ PLOTTED = {
     "line": ["rms_distance", "max_spacing_error"],
     "circle": ["radius_error", "radius_spread", "max_gap_error_deg", "max_altitude_error"],
     "lattice": ["link_error", "loose_fraction"],
+    "leader": ["max_link_error", "detached_fraction"],
 }
 UNITS = {
     "rms_distance": "m",
@@ -49,6 +50,8 @@ UNITS = {
     "max_altitude_error": "m",
     "link_error": "fraction of d0",
     "loose_fraction": "of robots, < 2 links",
+    "max_link_error": "fraction of d0",
+    "detached_fraction": "of followers",
 }
 LINEAR = set()  # metrics drawn on a linear axis (none at present)
 

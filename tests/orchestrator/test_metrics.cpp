@@ -105,6 +105,35 @@ TEST(LatticeMetrics, NoLinkIsFullError) {
   EXPECT_THROW(lattice_metrics({{0, 0}}, 1.0), std::invalid_argument);
 }
 
+TEST(LeaderMetrics, NearestTwoLinksOfEveryFollower) {
+  // Leader L at the origin; followers A (1.1, 0), B (0.5, 0.9), C (1.6, 0.9). Distances: L-A 1.1, L-B 1.0296,
+  // A-B 1.0817, A-C 1.0296, B-C 1.1, L-C 1.8358. A links to C (1.0296) and B (1.0817); B to L (1.0296) and A
+  // (1.0817); C to A (1.0296) and B (1.1). The leader links to no one.
+  const std::vector<Eigen::Vector2d> points = {{0, 0}, {1.1, 0}, {0.5, 0.9}, {1.6, 0.9}};
+  const LeaderMetrics m = leader_metrics(points, 0, 1.0);
+  const double lb = std::hypot(0.5, 0.9), ab = std::hypot(0.6, 0.9);
+  EXPECT_EQ(m.robots, 4u);
+  EXPECT_NEAR(m.max_link_error, 0.1, 1e-12);  // C-B
+  EXPECT_NEAR(m.mean_link_error, ((lb - 1) + (ab - 1) + (lb - 1) + (ab - 1) + (lb - 1) + 0.1) / 6, 1e-12);
+  EXPECT_DOUBLE_EQ(m.detached_fraction, 0.0);  // C -> A -> B -> L
+}
+
+TEST(LeaderMetrics, FollowersThatOnlyLinkAmongThemselvesAreDetached) {
+  // A unit triangle of followers 20 m from a leader with one follower F next to it: each triangle robot's
+  // nearest two are the other two, so none of their chains reaches the leader, though F's second link points
+  // into the triangle (a link is its follower's, as in the controller's hop count).
+  const double h = std::sqrt(3.0) / 2;
+  const std::vector<Eigen::Vector2d> points = {{0, 0}, {1, 0}, {20, 0}, {21, 0}, {20.5, h}};
+  const LeaderMetrics m = leader_metrics(points, 0, 1.0);
+  EXPECT_DOUBLE_EQ(m.detached_fraction, 3.0 / 4.0);
+  EXPECT_NEAR(m.max_link_error, 18.0, 1e-12);       // F's second link, 19 m
+  // Without the leader (dead), every follower counts as detached.
+  const LeaderMetrics headless = leader_metrics(points, std::nullopt, 1.0);
+  EXPECT_DOUBLE_EQ(headless.detached_fraction, 1.0);
+  EXPECT_THROW(leader_metrics({{0, 0}}, 0, 1.0), std::invalid_argument);
+  EXPECT_THROW(leader_metrics(points, 5, 1.0), std::invalid_argument);
+}
+
 TEST(ClosePairs, MatchesBruteForceAcrossCellsAndNegativeCoordinates) {
   std::vector<Eigen::Vector2d> points;
   // A deterministic scatter (a linear congruential generator) over [-3, 3)^2, plus a pair straddling the cell

@@ -281,6 +281,42 @@ TEST(Convergence, LatticeNeedsEveryRobotLinked) {
   EXPECT_DOUBLE_EQ(*convergence(g).time, 3.0);
 }
 
+TEST(Convergence, LeaderFollowersFormUpAndComeAlong) {
+  // Leader fb0 and three followers. Until 2 s the followers sit 2 m away as a unit triangle of their own
+  // (detached, their links perfect); from 2 s on the four form a unit rhombus that drives along +x at 0.1 m/s.
+  FormationSpec spec;
+  spec.group = "lead";
+  spec.kind = FormationKind::Leader;
+  spec.robots = {"fb0", "fb1", "fb2", "fb3"};
+  spec.leader = "fb0";
+  const double h = std::sqrt(3.0) / 2;
+  const Trajectories t = make_trajectories(spec.robots, "foot-bot", 5, [h](std::size_t r, double time) {
+    if (time < 1.95) {
+      const Pose apart[] = {{0, 0, 0, true}, {3, 0, 0, true}, {4, 0, 0, true}, {3.5, h, 0, true}};
+      return apart[r];
+    }
+    const Pose rhombus[] = {{0, 0, 0, true}, {1, 0, 0, true}, {0.5, h, 0, true}, {1.5, h, 0, true}};
+    Pose p = rhombus[r];
+    p.x += 0.1 * time;
+    return p;
+  });
+  const GroupTimeline g = compute_timeline({spec}, t, every_tick()).groups[0];
+  EXPECT_EQ(g.band, (std::map<std::string, double>{{"max_link_error", 0.10}, {"detached_fraction", 0.05}}));
+  EXPECT_NEAR(g.series.at("max_link_error")[0], 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(g.series.at("detached_fraction")[0], 1.0);
+  EXPECT_NEAR(g.series.at("max_link_error")[30], 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(g.series.at("detached_fraction")[30], 0.0);
+  EXPECT_DOUBLE_EQ(*convergence(g).time, 2.0);
+  // A dead leader cuts every follower off.
+  const Trajectories headless = make_trajectories({"fb0", "fb1", "fb2"}, "foot-bot", 1, [](std::size_t r, double) {
+    return Pose{static_cast<double>(r), 0, 0, r != 0};
+  });
+  spec.robots = {"fb0", "fb1", "fb2"};
+  const GroupTimeline dead = compute_timeline({spec}, headless, every_tick()).groups[0];
+  EXPECT_DOUBLE_EQ(dead.series.at("detached_fraction")[5], 1.0);
+  EXPECT_FALSE(convergence(dead).time.has_value());
+}
+
 TEST(Timeline, CollisionsCountNewContactsOnly) {
   // fb0 still at the origin; fb1 approaches along x. Centre distance d(t) per tick k:
   //   k 0-9: 1.0 (apart); 10-14: 0.16 (contact 1); 15-19: alternating 0.165 / 0.175 (inside the 0.01 m
@@ -367,6 +403,18 @@ TEST(FormationSpecs, FromTheThesisScenario) {
   ASSERT_TRUE(specs[1].altitude.has_value());
   EXPECT_DOUBLE_EQ(*specs[1].altitude, 3.0);
   EXPECT_EQ(specs[1].robots, (std::vector<std::string>{"eb0", "eb1", "eb2", "eb3"}));
+}
+
+TEST(FormationSpecs, LeaderFollowingNamesItsLeader) {
+  const scenario::Scenario s =
+      scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/experiments/leader_following.argos");
+  const std::vector<FormationSpec> specs = formation_specs(s);
+  ASSERT_EQ(specs.size(), 1u);
+  EXPECT_EQ(specs[0].kind, FormationKind::Leader);
+  EXPECT_EQ(specs[0].leader, "fb0");
+  EXPECT_EQ(specs[0].robots.size(), 7u);
+  EXPECT_DOUBLE_EQ(specs[0].d0, 1.0);
+  EXPECT_STREQ(to_string(specs[0].kind), "leader");
 }
 
 }  // namespace
