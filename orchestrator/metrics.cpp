@@ -151,19 +151,19 @@ LatticeMetrics lattice_metrics(const std::vector<Eigen::Vector2d>& points, doubl
 }
 
 LeaderMetrics leader_metrics(const std::vector<Eigen::Vector2d>& points, std::optional<std::size_t> leader,
-                             double d0) {
+                             double d0, double link_factor) {
   if (points.size() < 2) throw std::invalid_argument("leader metrics need at least two robots");
-  if (!(d0 > 0)) throw std::invalid_argument("leader metrics need d0 > 0");
+  if (!(d0 > 0) || !(link_factor > 0)) throw std::invalid_argument("leader metrics need d0 > 0 and a link factor > 0");
   if (leader && *leader >= points.size()) throw std::invalid_argument("leader index out of range");
   LeaderMetrics m;
   m.robots = points.size();
   const std::size_t n = points.size();
-  std::vector<std::vector<std::size_t>> linked_from(n);  // j -> the followers that link to j
   double sum = 0;
   std::size_t links = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (leader && i == *leader) continue;
-    // The nearest two others, ties to the lower index (a stable choice; a tie does not change the error).
+    // The nearest two others. In a formed group many distances tie near d0; which of them is picked does not
+    // change the error much, so ties simply go to the lower index.
     std::vector<std::size_t> others;
     for (std::size_t j = 0; j < n; ++j) {
       if (j != i) others.push_back(j);
@@ -176,32 +176,35 @@ LeaderMetrics leader_metrics(const std::vector<Eigen::Vector2d>& points, std::op
                         return da < db || (da == db && a < b);
                       });
     for (std::size_t k = 0; k < take; ++k) {
-      const std::size_t j = others[k];
-      const double error = std::abs((points[j] - points[i]).norm() - d0) / d0;
+      const double error = std::abs((points[others[k]] - points[i]).norm() - d0) / d0;
       sum += error;
       m.max_link_error = std::max(m.max_link_error, error);
       ++links;
-      linked_from[j].push_back(i);
     }
   }
   if (links > 0) m.mean_link_error = sum / static_cast<double>(links);
-  const std::size_t followers = leader ? n - 1 : n;
   if (!leader) {
     m.detached_fraction = 1;
     return m;
   }
-  // Breadth-first from the leader, against the direction of the links: who links to someone who reaches it.
+  // The leader's cluster: breadth-first from it over pairs closer than link_factor d0.
+  std::vector<std::vector<std::size_t>> close(n);
+  for (const auto& [i, j] : close_pairs(points, link_factor * d0)) {
+    close[i].push_back(j);
+    close[j].push_back(i);
+  }
   std::vector<bool> reached(n, false);
   std::vector<std::size_t> queue = {*leader};
   reached[*leader] = true;
   for (std::size_t head = 0; head < queue.size(); ++head) {
-    for (std::size_t j : linked_from[queue[head]]) {
+    for (std::size_t j : close[queue[head]]) {
       if (!reached[j]) {
         reached[j] = true;
         queue.push_back(j);
       }
     }
   }
+  const std::size_t followers = n - 1;
   const std::size_t attached = queue.size() - 1;
   m.detached_fraction = followers == 0 ? 0.0 : static_cast<double>(followers - attached) / static_cast<double>(followers);
   return m;

@@ -61,15 +61,17 @@ struct LeaderMetrics {
   std::size_t robots = 0;           // the leader included, when it is among the points
   double mean_link_error = 0;       // mean |link - d0| / d0 over the followers' links
   double max_link_error = 0;        // max |link - d0| / d0 over the followers' links
-  // Fraction of followers from which no chain of links reaches the leader, each step a follower's own link to
-  // one of its nearest two (the controller's hop count to the leader, kLostHops in leader_following.hpp):
-  // followers that formed up among themselves and stay behind. 1 when the leader is not among the points.
+  // Fraction of followers outside the leader's cluster (robots joined by pairs closer than link_factor d0, as
+  // the lattice's links): followers that formed up among themselves and stay behind. Not the followers' own
+  // nearest-two links: in a formed group the distances to several neighbours tie near d0, and which two are
+  // "nearest" flickers from tick to tick, so chains of them break and close by rounding. 1 when the leader is
+  // not among the points.
   double detached_fraction = 0;
 };
 
 // `leader` indexes `points`, or is none when the leader is dead or absent. Needs at least two points.
 LeaderMetrics leader_metrics(const std::vector<Eigen::Vector2d>& points, std::optional<std::size_t> leader,
-                             double d0);
+                             double d0, double link_factor = kLatticeLinkFactor);
 
 // Every pair (i, j), i < j, of points closer than `distance` to each other, sorted. A uniform grid of cells
 // `distance` wide keeps it linear in the number of points for spread-out swarms.

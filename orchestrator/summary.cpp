@@ -107,6 +107,7 @@ nlohmann::json formation_metrics(const Trajectories& trajectories, const Timelin
                {"robots", m.robots},
                {"d0", spec.d0},
                {"leader", spec.leader.empty() ? nlohmann::json(nullptr) : nlohmann::json(spec.leader)},
+               {"link_factor", kLatticeLinkFactor},
                {"mean_link_error", m.mean_link_error},
                {"max_link_error", m.max_link_error},
                {"detached_fraction", m.detached_fraction}};

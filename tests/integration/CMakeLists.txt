@@ -10,3 +10,7 @@ swarm_add_test(test_rogue_publisher SOURCES test_rogue_publisher.cpp LIBS swarm_
 add_dependencies(test_rogue_publisher swarm swarm_world swarm_agent)
 swarm_add_test(test_duplicate_agent SOURCES test_duplicate_agent.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
 add_dependencies(test_duplicate_agent swarm swarm_world swarm_agent)
+swarm_add_test(test_behaviour_runs SOURCES test_behaviour_runs.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
+add_dependencies(test_behaviour_runs swarm swarm_world swarm_agent)
+swarm_add_test(test_golden_trajectory SOURCES test_golden_trajectory.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
+add_dependencies(test_golden_trajectory swarm swarm_world swarm_agent)

@@ -115,13 +115,12 @@ TEST(LeaderMetrics, NearestTwoLinksOfEveryFollower) {
   EXPECT_EQ(m.robots, 4u);
   EXPECT_NEAR(m.max_link_error, 0.1, 1e-12);  // C-B
   EXPECT_NEAR(m.mean_link_error, ((lb - 1) + (ab - 1) + (lb - 1) + (ab - 1) + (lb - 1) + 0.1) / 6, 1e-12);
-  EXPECT_DOUBLE_EQ(m.detached_fraction, 0.0);  // C -> A -> B -> L
+  EXPECT_DOUBLE_EQ(m.detached_fraction, 0.0);  // every pair but L-C is closer than 1.2 m
 }
 
-TEST(LeaderMetrics, FollowersThatOnlyLinkAmongThemselvesAreDetached) {
-  // A unit triangle of followers 20 m from a leader with one follower F next to it: each triangle robot's
-  // nearest two are the other two, so none of their chains reaches the leader, though F's second link points
-  // into the triangle (a link is its follower's, as in the controller's hop count).
+TEST(LeaderMetrics, FollowersOutsideTheLeadersClusterAreDetached) {
+  // A unit triangle of followers 20 m from a leader with one follower F next to it: F is in the leader's
+  // cluster, the triangle is not (though F's second-nearest robot is in it, 19 m away).
   const double h = std::sqrt(3.0) / 2;
   const std::vector<Eigen::Vector2d> points = {{0, 0}, {1, 0}, {20, 0}, {21, 0}, {20.5, h}};
   const LeaderMetrics m = leader_metrics(points, 0, 1.0);
