@@ -81,5 +81,27 @@ TEST(CliErrors, BadModeFlag) {
   EXPECT_FALSE(std::filesystem::exists(out + "/run/logs/world.log"));
 }
 
+// Not an error case, but the agent's half of the command line: `swarm_agent --list` names every controller a
+// scenario may select, with the parameters that pick Table 3.1's sets (k 7 / c 1 or k 15 / c 1.5, lambda, d0).
+TEST(AgentCli, ListsEveryControllerAndTheTable31Parameters) {
+  const std::string out = fresh_dir("agent_list");
+  orchestrator::ProcessGroup group;
+  const std::size_t agent = group.start("swarm_agent", {bin("swarm_agent"), "--list"}, out + "/list.log");
+  ASSERT_TRUE(group.wait(agent, std::chrono::seconds(30)));
+  EXPECT_EQ(group.child(agent).exit->code, 0);
+  EXPECT_FALSE(group.child(agent).exit->signaled);
+  const std::string listing = "\n" + read_file(out + "/list.log");  // every entry starts a line
+  for (const char* name : {"spring_damper_line (foot-bot)", "spring_damper_lattice (foot-bot)",
+                           "spring_damper_circle (foot-bot)", "spring_damper_leader (foot-bot)",
+                           "eye_bot_circle (eye-bot)", "aggregation (foot-bot)", "dispersion (foot-bot)",
+                           "flocking (foot-bot)"}) {
+    EXPECT_NE(listing.find(std::string("\n") + name), std::string::npos) << name << " not in:\n" << listing;
+  }
+  // The mesh controllers each take k, c, lambda and d0 (the leader's d0 with its default, 1).
+  EXPECT_NE(listing.find("k = 7  [0, 1000]  spring stiffness k of eq. (14), N/m (Table 3.1: 7 or 15)"), std::string::npos);
+  EXPECT_NE(listing.find("c = 1  [0, 1000]  damping coefficient c of eq. (14), N s/m (Table 3.1: 1 or 1.5)"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace swarm::testing
