@@ -1,6 +1,8 @@
 // Formation metrics over time and convergence, on hand-made trajectories whose answers are known in advance.
 #include "orchestrator/timeline.hpp"
 
+#include "robot_agent/control_interface/controller.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -417,5 +419,34 @@ TEST(FormationSpecs, LeaderFollowingNamesItsLeader) {
   EXPECT_STREQ(to_string(specs[0].kind), "leader");
 }
 
+// experiments/ holds every mesh behaviour with both of Table 3.1's parameter sets: the same scenario, groups and
+// robots, k 7 / c 1 in X.argos and k 15 / c 1.5 in X_k15.argos.
+TEST(FormationSpecs, BothTable31SetsForEveryMeshBehaviour) {
+  for (const std::string name : {"thesis", "lattice19", "circle12", "leader_following"}) {
+    const std::string dir = std::string(SWARM_SOURCE_DIR) + "/experiments/";
+    const scenario::Scenario set1 = scenario::load_scenario(dir + name + ".argos");
+    const scenario::Scenario set2 = scenario::load_scenario(dir + name + "_k15.argos");
+    const std::vector<FormationSpec> specs1 = formation_specs(set1), specs2 = formation_specs(set2);
+    ASSERT_EQ(specs1.size(), specs2.size()) << name;
+    ASSERT_FALSE(specs1.empty()) << name;
+    for (std::size_t i = 0; i < specs1.size(); ++i) {
+      EXPECT_EQ(specs1[i].kind, specs2[i].kind) << name;
+      EXPECT_EQ(specs1[i].robots, specs2[i].robots) << name;
+    }
+    ASSERT_EQ(set1.controllers.size(), set2.controllers.size()) << name;
+    EXPECT_EQ(set1.experiment.random_seed, set2.experiment.random_seed) << name;
+    const auto& def1 = set1.controllers[0];
+    const auto& def2 = set2.controllers[0];
+    const auto* info = agent::find_controller(def1.name);
+    ASSERT_NE(info, nullptr) << def1.name;
+    const auto p1 = agent::resolve_params(*info, def1.params), p2 = agent::resolve_params(*info, def2.params);
+    EXPECT_DOUBLE_EQ(p1.at("k"), 7) << name;
+    EXPECT_DOUBLE_EQ(p1.at("c"), 1) << name;
+    EXPECT_DOUBLE_EQ(p2.at("k"), 15) << name;
+    EXPECT_DOUBLE_EQ(p2.at("c"), 1.5) << name;
+    EXPECT_DOUBLE_EQ(p1.at("lambda"), 4) << name;
+    EXPECT_DOUBLE_EQ(p2.at("lambda"), 4) << name;
+  }
+}
 }  // namespace
 }  // namespace swarm::orchestrator
