@@ -161,8 +161,8 @@ def main():
         "- **circle** (`spring_damper_circle`): mean radius within 5% of the target, radius spread < 5%, every "
         "angular gap within 10 degrees of 360/N;",
         "- **leader** (`spring_damper_leader`): every follower's links to its nearest and second-nearest robot "
-        "within 10% of d0 (the worst link), and no follower whose chain of links fails to reach the leader "
-        "(`detached_fraction` < 0.05). The leader waits 30 s, ramps up for 10 s and cruises at 0.1 m/s, so the "
+        "within 10% of d0 (the worst link), and no follower outside the leader's cluster (the robots joined to "
+        "it by pairs closer than 1.2 d0; `detached_fraction` < 0.05). The leader waits 30 s, ramps up for 10 s and cruises at 0.1 m/s, so the "
         "band must hold while the formation moves.",
         "",
         "The integration test `tests/integration/test_behaviour_runs.cpp` runs each scenario at its own seed, cut to "
