@@ -1,6 +1,8 @@
 #pragma once
 // Runs the real `swarm` binary as a child process for the integration tests, with its stderr captured.
 #include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 #include <poll.h>
 #include <sys/syscall.h>
@@ -215,6 +217,65 @@ inline const nlohmann::json& robot_entry(const nlohmann::json& summary, const st
 inline std::set<std::string> shm_files() {
   const auto names = wire::list_fastdds_shm();
   return std::set<std::string>(names.begin(), names.end());
+}
+
+// True if some live process holds a lock on `path` (Fast DDS keeps its `_el` lock files locked while alive).
+inline bool shm_lock_held(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_APPEND);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+  if (!held) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return held;
+}
+
+// True if a live process has a pid whose low 16 bits are `bits`.
+inline bool live_pid_with_low_bits(unsigned bits) {
+  DIR* proc = ::opendir("/proc");
+  if (proc == nullptr) return true;  // cannot tell: not ours to blame
+  bool found = false;
+  while (dirent* entry = ::readdir(proc)) {
+    const std::string name = entry->d_name;
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    if ((static_cast<unsigned>(std::stoul(name)) & 0xffffu) == bits) {
+      found = true;
+      break;
+    }
+  }
+  ::closedir(proc);
+  return found;
+}
+
+// The Fast DDS files in /dev/shm that appeared since `before` and that no live process owns: what a run left
+// behind, once all of its processes have exited. Call it after they have. Another process running at the same
+// time (a colleague's test, another build tree's suite) creates files too; those are told apart as Fast DDS
+// names them: a data-sharing segment carries the low 16 bits of its owner's pid (GUID prefix bytes 4-5), and
+// a transport segment or port has a lock file `*_el` that its live users hold locked.
+inline std::vector<std::string> stale_shm_files(const std::set<std::string>& before) {
+  std::vector<std::string> stale;
+  for (const std::string& name : wire::list_fastdds_shm()) {
+    if (before.count(name)) continue;
+    const std::string datasharing = "fast_datasharing_";
+    if (name.rfind(datasharing, 0) == 0 && name.size() >= datasharing.size() + 17) {
+      // fast_datasharing_01.0f.HH.HH.LO.HI....
+      const unsigned low = static_cast<unsigned>(std::stoul(name.substr(datasharing.size() + 12, 2), nullptr, 16));
+      const unsigned high = static_cast<unsigned>(std::stoul(name.substr(datasharing.size() + 15, 2), nullptr, 16));
+      if (live_pid_with_low_bits(low | (high << 8))) continue;
+    } else {
+      std::string base = name;
+      if (base.rfind("sem.", 0) == 0) base = base.substr(4);
+      const std::string mutex = "_mutex", lock = "_el";
+      if (base.size() > mutex.size() && base.compare(base.size() - mutex.size(), mutex.size(), mutex) == 0) {
+        base.resize(base.size() - mutex.size());
+      }
+      if (base.size() > lock.size() && base.compare(base.size() - lock.size(), lock.size(), lock) == 0) {
+        base.resize(base.size() - lock.size());
+      }
+      if (shm_lock_held("/dev/shm/" + base + lock)) continue;
+    }
+    stale.push_back(name);
+  }
+  return stale;
 }
 
 }  // namespace swarm::testing

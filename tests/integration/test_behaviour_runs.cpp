@@ -105,7 +105,7 @@ BehaviourRun run_behaviour(const Behaviour& b) {
 
   for (pid_t pid : worlds) EXPECT_FALSE(process_exists(pid)) << "orphan world " << pid;
   for (pid_t pid : agents) EXPECT_FALSE(process_exists(pid)) << "orphan agent " << pid;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  for (const auto& f : stale_shm_files(shm_before)) ADD_FAILURE() << "stale /dev/shm/" << f;
 
   run.summary = nlohmann::json::parse(read_file(out + "/summary.json"));
   run.metrics = read_metrics_csv(out + "/metrics.csv");

@@ -85,7 +85,7 @@ TEST(GoldenTrajectory, ThesisLockstepPosesMatchTheRecordedHash) {
                                  "lockstep", "--quiet", "--domain", std::to_string(test_domain(21))},
                                 out + "/swarm.log");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const auto& f : shm_files()) EXPECT_TRUE(shm_before.count(f)) << "stale /dev/shm/" << f;
+  for (const auto& f : stale_shm_files(shm_before)) ADD_FAILURE() << "stale /dev/shm/" << f;
   const std::string poses = read_file(out + "/poses.csv");
   ASSERT_GT(poses.size(), 1000u);
   const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
