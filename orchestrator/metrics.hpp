@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -52,6 +53,25 @@ inline constexpr double kLatticeLinkFactor = 1.2;
 // Needs at least two points.
 LatticeMetrics lattice_metrics(const std::vector<Eigen::Vector2d>& points, double d0,
                                double link_factor = kLatticeLinkFactor);
+
+// Leader following, the mesh's second case: every follower links to its nearest and second-nearest robot, the
+// leader to no one. Judged from positions alone, so the links are the geometric nearest two, which is what the
+// followers' controller picks when no robot is hidden.
+struct LeaderMetrics {
+  std::size_t robots = 0;           // the leader included, when it is among the points
+  double mean_link_error = 0;       // mean |link - d0| / d0 over the followers' links
+  double max_link_error = 0;        // max |link - d0| / d0 over the followers' links
+  // Fraction of followers outside the leader's cluster (robots joined by pairs closer than link_factor d0, as
+  // the lattice's links): followers that formed up among themselves and stay behind. Not the followers' own
+  // nearest-two links: in a formed group the distances to several neighbours tie near d0, and which two are
+  // "nearest" flickers from tick to tick, so chains of them break and close by rounding. 1 when the leader is
+  // not among the points.
+  double detached_fraction = 0;
+};
+
+// `leader` indexes `points`, or is none when the leader is dead or absent. Needs at least two points.
+LeaderMetrics leader_metrics(const std::vector<Eigen::Vector2d>& points, std::optional<std::size_t> leader,
+                             double d0, double link_factor = kLatticeLinkFactor);
 
 // Every pair (i, j), i < j, of points closer than `distance` to each other, sorted. A uniform grid of cells
 // `distance` wide keeps it linear in the number of points for spread-out swarms.
