@@ -146,7 +146,8 @@ nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::
   s["robots"] = world_result.value("robots", nlohmann::json::array());
   s["formation"] = formation_metrics(trajectories, timeline);
   s["messages"] = {{"missed_commands", world_result.value("missed_commands", 0)},
-                   {"range_and_bearing", world_result.value("range_and_bearing", nlohmann::json::object())}};
+                   {"range_and_bearing", world_result.value("range_and_bearing", nlohmann::json::object())},
+                   {"network", world_result.value("network", nlohmann::json::object())}};
   s["robot_collisions"] = world_result.value("robot_collisions", 0);
   s["foot_bot_contacts"] = contacts_json(timeline);
   s["arena"] = arena_json(scenario);

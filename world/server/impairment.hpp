@@ -29,6 +29,7 @@ struct ImpairmentStats {
   std::uint64_t dropped = 0;
   std::uint64_t delayed = 0;    // delivered later than offered (latency, jitter or queueing)
   std::uint64_t reordered = 0;  // delivered before a message offered earlier
+  double added_delay = 0;       // sum over delivered messages of (due time - time offered)
 };
 
 // A FIFO delay line for messages of type T.
@@ -62,11 +63,13 @@ class DelayLine {
     return true;
   }
 
-  // Appends every message due by `now` to `out`, in delivery order.
-  void pop_due(double now, std::vector<T>& out) {
+  // Appends every message due by `now` to `out`, in delivery order, and their due times to `due_times` if given.
+  void pop_due(double now, std::vector<T>& out, std::vector<double>* due_times = nullptr) {
     while (!queue_.empty() && queue_.front().due <= now) {
       if (queue_.front().due > queue_.front().offered) ++stats_.delayed;
       ++stats_.delivered;
+      stats_.added_delay += queue_.front().due - queue_.front().offered;
+      if (due_times != nullptr) due_times->push_back(queue_.front().due);
       out.push_back(std::move(queue_.front().message));
       queue_.pop_front();
     }

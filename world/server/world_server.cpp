@@ -18,11 +18,14 @@
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "idl/participant.hpp"
 #include "idl/qos.hpp"
 #include "idl/topics.hpp"
+#include "world/server/network_link.hpp"
 #include "world/server/pose_log.hpp"
 #include "world/world.hpp"
 
@@ -89,6 +92,24 @@ struct Barrier {
   bool closed = false;             // the run is over: commands and writers coming and going change nothing
 };
 
+// What the network links (network_link.hpp) carry: readings on their way to an agent, commands on their way in
+// with the writer they came from (realtime: the commands are admitted only once the link delivers them).
+using SensorsSample = std::variant<msg::FootBotSensors, msg::EyeBotSensors>;
+struct CommandSample {
+  std::variant<msg::FootBotCommand, msg::EyeBotCommand> command;
+  dds::InstanceHandle_t writer;
+};
+
+FootBotCommandIn to_command_in(const msg::FootBotCommand& command) {
+  FootBotCommandIn in;
+  in.wheels = WheelSpeeds{command.left_wheel_speed(), command.right_wheel_speed()};
+  in.rab_data = command.rab_data();
+  in.leds = command.led_rgb();
+  return in;
+}
+
+EyeBotCommandIn to_command_in(const msg::EyeBotCommand& command);
+
 using FootBotSensorsWriter = wire::Writer<msg::FootBotSensors, msg::FootBotSensorsPubSubType>;
 using EyeBotSensorsWriter = wire::Writer<msg::EyeBotSensors, msg::EyeBotSensorsPubSubType>;
 
@@ -153,6 +174,17 @@ AirframeMode to_airframe_mode(msg::FlightMode mode) {
   }
 }
 
+EyeBotCommandIn to_command_in(const msg::EyeBotCommand& command) {
+  EyeBotCommandIn in;
+  in.setpoint.mode = to_airframe_mode(command.mode());
+  in.setpoint.position = Eigen::Vector3d(command.x(), command.y(), command.z());
+  in.setpoint.velocity = Eigen::Vector2d(command.vx(), command.vy());
+  in.setpoint.yaw = command.yaw();
+  in.rab_data = command.rab_data();
+  in.leds = command.led_rgb();
+  return in;
+}
+
 msg::FlightState to_wire(AirframeFlightState state) {
   switch (state) {
     case AirframeFlightState::TakingOff: return msg::TAKING_OFF;
@@ -188,6 +220,7 @@ class Server {
     eye_bot_readers_.resize(n);
     foot_bot_msgs_.resize(n);
     eye_bot_msgs_.resize(n);
+    make_network_links();
     for (std::size_t i = 0; i < n; ++i) {
       const std::string& id = world_.robot(i).id;
       auto on_liveliness = [this, i](int alive) {
@@ -327,8 +360,10 @@ class Server {
       std::fill(barrier_.answered_tick.begin(), barrier_.answered_tick.end(), false);
       for (std::size_t i = 0; i < owners_.size(); ++i) owners_[i] = owner_message(i);
       const auto now = Clock::now();
-      for (auto& slot : barrier_.slots) {
-        if (!slot.owing_since) slot.owing_since = now;  // it owes an answer from now on
+      for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
+        CommandSlot& slot = barrier_.slots[i];
+        // It owes an answer from now on; behind an impaired link, from when the readings are delivered.
+        if (!slot.owing_since && !sensor_links_[i].impaired()) slot.owing_since = now;
       }
       // A command for this tick may have raced ahead of the reset (impossible in lockstep: agents answer
       // only the readings they got), so nothing else to carry over.
@@ -349,7 +384,7 @@ class Server {
         for (std::size_t g = 0; g < out.ground().size(); ++g) out.ground()[g] = static_cast<float>(senses.ground[g]);
         fill_rab(world_.rab_inbox(i), out.rab());
         out.owner(owners_[i]);
-        foot_bot_writers_[i]->write(out);
+        send_readings(i, out);
       } else {
         const EyeBotSenses& senses = world_.eye_bot_senses(i);
         msg::EyeBotSensors& out = eye_bot_msgs_[i];
@@ -363,7 +398,7 @@ class Server {
         out.flight_state(to_wire(senses.flight_state));
         fill_rab(world_.rab_inbox(i), out.rab());
         out.owner(owners_[i]);
-        eye_bot_writers_[i]->write(out);
+        send_readings(i, out);
       }
     }
   }
@@ -476,6 +511,12 @@ class Server {
     CommandSlot& slot = barrier_.slots[i];
     slot.has_pending = true;
     slot.pending_tick = tick;
+    answer_barrier(i, tick);
+  }
+
+  // The barrier half of mark_answered: agent i answered `tick`, whatever then becomes of its command.
+  void answer_barrier(std::size_t i, std::uint32_t tick) {
+    CommandSlot& slot = barrier_.slots[i];
     if (tick == barrier_.tick && !barrier_.answered_tick[i]) {
       barrier_.answered_tick[i] = true;
       ++barrier_.answered;
@@ -484,19 +525,35 @@ class Server {
     barrier_.arrived.notify_one();
   }
 
+  // A command as DDS hands it over (listener thread). In realtime an impaired link takes it first.
   void on_foot_bot_command(std::size_t i, const msg::FootBotCommand& command, const dds::InstanceHandle_t& writer) {
+    if (options_.mode == TimeMode::Realtime && command_links_[i].impaired()) {
+      offer_command_realtime(i, CommandSample{command, writer});
+      return;
+    }
+    take_foot_bot_command(i, command, writer);
+  }
+
+  void on_eye_bot_command(std::size_t i, const msg::EyeBotCommand& command, const dds::InstanceHandle_t& writer) {
+    if (options_.mode == TimeMode::Realtime && command_links_[i].impaired()) {
+      offer_command_realtime(i, CommandSample{command, writer});
+      return;
+    }
+    take_eye_bot_command(i, command, writer);
+  }
+
+  void take_foot_bot_command(std::size_t i, const msg::FootBotCommand& command, const dds::InstanceHandle_t& writer) {
     std::lock_guard<std::mutex> lock(barrier_.mutex);
     std::optional<Rejection> content;
     if (!finite(command.left_wheel_speed()) || !finite(command.right_wheel_speed())) content = Rejection::NonFinite;
     CommandSlot* slot = admit(i, writer, command.robot().to_string(), command.tick(), command.agent_pid(), content);
     if (slot == nullptr) return;
-    slot->foot_bot.wheels = WheelSpeeds{command.left_wheel_speed(), command.right_wheel_speed()};
-    slot->foot_bot.rab_data = command.rab_data();
-    slot->foot_bot.leds = command.led_rgb();
+    if (offer_command_lockstep(i, CommandSample{command, writer})) return;
+    slot->foot_bot = to_command_in(command);
     mark_answered(i, command.tick());
   }
 
-  void on_eye_bot_command(std::size_t i, const msg::EyeBotCommand& command, const dds::InstanceHandle_t& writer) {
+  void take_eye_bot_command(std::size_t i, const msg::EyeBotCommand& command, const dds::InstanceHandle_t& writer) {
     std::lock_guard<std::mutex> lock(barrier_.mutex);
     std::optional<Rejection> content;
     if (!finite(command.x()) || !finite(command.y()) || !finite(command.z()) || !finite(command.vx()) ||
@@ -507,13 +564,8 @@ class Server {
     }
     CommandSlot* slot = admit(i, writer, command.robot().to_string(), command.tick(), command.agent_pid(), content);
     if (slot == nullptr) return;
-    AirframeSetpoint& setpoint = slot->eye_bot.setpoint;
-    setpoint.mode = to_airframe_mode(command.mode());
-    setpoint.position = Eigen::Vector3d(command.x(), command.y(), command.z());
-    setpoint.velocity = Eigen::Vector2d(command.vx(), command.vy());
-    setpoint.yaw = command.yaw();
-    slot->eye_bot.rab_data = command.rab_data();
-    slot->eye_bot.leds = command.led_rgb();
+    if (offer_command_lockstep(i, CommandSample{command, writer})) return;
+    slot->eye_bot = to_command_in(command);
     mark_answered(i, command.tick());
   }
 
@@ -557,8 +609,12 @@ class Server {
     const Clock::time_point due = start_ + std::chrono::duration_cast<Clock::duration>(
                                   std::chrono::duration<double>((world_.tick() + 1) * world_.tick_period()));
     while (!stop && Clock::now() < due) {
-      std::this_thread::sleep_until(std::min<Clock::time_point>(due, Clock::now() + std::chrono::milliseconds(100)));
+      // The network links' scheduler: deliver whatever is due, then sleep until the next delivery or the tick.
+      const Clock::time_point next_delivery = deliver_due_realtime();
+      std::this_thread::sleep_until(std::min<Clock::time_point>(
+          {due, next_delivery, Clock::now() + std::chrono::milliseconds(100)}));
     }
+    deliver_due_realtime();
     std::lock_guard<std::mutex> lock(barrier_.mutex);
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
       if (!barrier_.answered_tick[i] && world_.alive(i)) {
@@ -570,6 +626,7 @@ class Server {
 
   void apply_commands() {
     std::lock_guard<std::mutex> lock(barrier_.mutex);
+    if (options_.mode == TimeMode::Lockstep) release_due_commands_lockstep();
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
       CommandSlot& slot = barrier_.slots[i];
       if (!slot.has_pending) continue;
@@ -609,6 +666,270 @@ class Server {
                      world_.tick());
       }
     }
+  }
+
+  // ---- network impairment (network_link.hpp; semantics in docs/robustness.md) ------------------------------
+  // Every robot has a link per direction. Unimpaired links only count. Impaired ones sit between DDS and the
+  // rest of the server: readings are offered before they are written, commands after they are taken from DDS.
+  //   lockstep: the links' clock is the tick, fractional, and the timing is realtime's with agents that take
+  //             no time: readings measured at tick k that arrive at k + a (a = delay / tick period) are handed to
+  //             the agent at tick j = floor(k + a), the last publication before they arrive, and its answer
+  //             leaves at k + a; a command that arrives at c is applied at the step of tick max(j, ceil(c) - 1),
+  //             the first tick boundary at or after c, as realtime applies it. So a delay below one tick in total
+  //             costs nothing, as in realtime at that tick rate. Readings not delivered at tick j (lost, or still
+  //             in flight) release the barrier for that robot at once: its agent has nothing to answer, and the
+  //             robot keeps its previous command. Commands are admitted first (so a duplicate or rogue writer
+  //             cannot shift a link's random stream), answer the barrier, and then reach the robot when the link
+  //             delivers them, or never. Delivered readings carry the tick they are handed out at (the tick the
+  //             agent answers) and the time they were measured at.
+  //   realtime: wall seconds; the step loop's wait delivers readings and commands as they fall due.
+  void make_network_links() {
+    const std::size_t n = world_.robot_count();
+    const std::uint64_t seed = scenario_.experiment.random_seed;
+    sensor_links_.reserve(n);
+    command_links_.reserve(n);
+    reading_arrival_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const scenario::RobotDef& robot = world_.robot(i);
+      sensor_links_.emplace_back(robot.sensors_link, link_seed(seed, robot.id, LinkDirection::Sensors),
+                                 options_.mode, world_.tick_period());
+      command_links_.emplace_back(robot.commands_link, link_seed(seed, robot.id, LinkDirection::Commands),
+                                  options_.mode, world_.tick_period());
+      if (robot.sensors_link.active() || robot.commands_link.active()) {
+        spdlog::debug("{}: impaired link (sensors loss {}, latency {} s; commands loss {}, latency {} s)", robot.id,
+                      robot.sensors_link.loss, robot.sensors_link.latency, robot.commands_link.loss,
+                      robot.commands_link.latency);
+      }
+    }
+  }
+
+  double realtime_link_now() const { return seconds_between(link_clock_origin_, Clock::now()); }
+  double link_now() const {
+    return options_.mode == TimeMode::Lockstep ? static_cast<double>(world_.tick()) : realtime_link_now();
+  }
+
+  static std::size_t wire_bytes(const SensorsSample& sample) {
+    return std::visit([](const auto& m) { return std::decay_t<decltype(m)>::getCdrSerializedSize(m); }, sample);
+  }
+  static std::size_t wire_bytes(const CommandSample& sample) {
+    return std::visit([](const auto& m) { return std::decay_t<decltype(m)>::getCdrSerializedSize(m); },
+                      sample.command);
+  }
+
+  // Step loop: tick k's readings for robot i, through its sensor link.
+  template <class SensorsMsg>
+  void send_readings(std::size_t i, const SensorsMsg& out) {
+    NetworkLink<SensorsSample>& link = sensor_links_[i];
+    if (!link.impaired()) {
+      link.pass();
+      write_readings(i, out);
+      return;
+    }
+    const double now = link_now();
+    link.offer(now, SensorsSample{out}, wire_bytes(SensorsSample{out}));
+    if (options_.mode == TimeMode::Realtime) {
+      deliver_due_readings(i, now);
+      return;
+    }
+    // Whatever arrives before the next publication is handed out now (see above).
+    std::vector<SensorsSample> due;
+    std::vector<double> due_times;
+    link.take_due(std::nextafter(now + 1.0, now), due, &due_times);
+    if (due.empty()) {
+      release_barrier(i);
+      return;
+    }
+    // One reading per tick reaches the agent (it answers one tick at a time): the newest of those due. Its
+    // answer leaves when it arrived.
+    link.note_superseded(due.size() - 1);
+    {
+      std::lock_guard<std::mutex> lock(barrier_.mutex);
+      reading_arrival_[i] = due_times.back();
+    }
+    SensorsSample& delivered = due.back();
+    std::visit([this](auto& m) { m.tick(world_.tick()); }, delivered);
+    write_delivered_readings(i, delivered);
+  }
+
+  void write_readings(std::size_t i, const msg::FootBotSensors& m) { foot_bot_writers_[i]->write(m); }
+  void write_readings(std::size_t i, const msg::EyeBotSensors& m) { eye_bot_writers_[i]->write(m); }
+
+  // Readings that come out of an impaired link name the robot's owner as it is now, not as it was when they were
+  // measured, and from now on the agent owes an answer.
+  void write_delivered_readings(std::size_t i, SensorsSample& sample) {
+    {
+      std::lock_guard<std::mutex> lock(barrier_.mutex);
+      CommandSlot& slot = barrier_.slots[i];
+      if (!slot.owing_since) slot.owing_since = Clock::now();
+    }
+    std::visit(
+        [this, i](auto& m) {
+          m.owner(owners_[i]);
+          write_readings(i, m);
+        },
+        sample);
+  }
+
+  void deliver_due_readings(std::size_t i, double now) {
+    std::vector<SensorsSample> due;
+    sensor_links_[i].take_due(now, due);
+    for (SensorsSample& sample : due) write_delivered_readings(i, sample);
+  }
+
+  // Lockstep: robot i gets no readings this tick, so the barrier does not wait for its agent.
+  void release_barrier(std::size_t i) {
+    std::lock_guard<std::mutex> lock(barrier_.mutex);
+    if (barrier_.answered_tick[i]) return;
+    barrier_.answered_tick[i] = true;
+    if (barrier_.slots[i].responsive) ++barrier_.answered;
+    barrier_.arrived.notify_one();
+  }
+
+  // Lockstep, listener thread, Barrier::mutex held, the command admitted: an impaired link takes it. The agent
+  // has answered the barrier either way. False when the link is not impaired (the caller applies it as usual).
+  bool offer_command_lockstep(std::size_t i, CommandSample sample) {
+    NetworkLink<CommandSample>& link = command_links_[i];
+    if (!link.impaired()) {
+      link.pass();
+      return false;
+    }
+    if (options_.mode != TimeMode::Lockstep) return false;  // realtime: the link delivered it already
+    const auto tick = std::visit([](const auto& m) { return m.tick(); }, sample.command);
+    const std::size_t bytes = wire_bytes(sample);
+    // It leaves when the readings it answers arrived: tick, or later within the tick behind a sensor delay.
+    const double leaves = sensor_links_[i].impaired() ? std::max<double>(tick, reading_arrival_[i]) : tick;
+    link.offer(leaves, std::move(sample), bytes);
+    answer_barrier(i, tick);
+    return true;
+  }
+
+  // Lockstep, step loop, Barrier::mutex held: the commands whose link delivers them by this tick; the newest
+  // of them is applied, as if it had just arrived.
+  void release_due_commands_lockstep() {
+    std::vector<CommandSample> due;
+    for (std::size_t i = 0; i < command_links_.size(); ++i) {
+      if (!command_links_[i].impaired()) continue;
+      due.clear();
+      // Arrived by the coming tick boundary (tick + 1): applied at this step. The 1e-9 tick keeps a delay that
+      // sums to a whole tick in decimal seconds (0.05 s + 0.05 s at 10 Hz) on time despite binary rounding.
+      command_links_[i].take_due(static_cast<double>(barrier_.tick) + 1.0 + 1e-9, due);
+      if (due.empty()) continue;
+      command_links_[i].note_superseded(due.size() - 1);
+      CommandSlot& slot = barrier_.slots[i];
+      std::visit(
+          [&slot](const auto& m) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(m)>, msg::FootBotCommand>) {
+              slot.foot_bot = to_command_in(m);
+            } else {
+              slot.eye_bot = to_command_in(m);
+            }
+            slot.pending_tick = m.tick();
+          },
+          due.back().command);
+      slot.has_pending = true;
+    }
+  }
+
+  // Realtime, listener thread: the command enters robot i's link; what is due already goes on at once.
+  void offer_command_realtime(std::size_t i, CommandSample sample) {
+    std::vector<CommandSample> due;
+    {
+      std::lock_guard<std::mutex> lock(barrier_.mutex);
+      if (barrier_.closed) return;
+      const double now = realtime_link_now();
+      const std::size_t bytes = wire_bytes(sample);
+      command_links_[i].offer(now, std::move(sample), bytes);
+      command_links_[i].take_due(now, due);
+    }
+    for (const CommandSample& s : due) take_command(i, s);
+  }
+
+  void take_command(std::size_t i, const CommandSample& sample) {
+    std::visit(
+        [&](const auto& m) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(m)>, msg::FootBotCommand>) {
+            take_foot_bot_command(i, m, sample.writer);
+          } else {
+            take_eye_bot_command(i, m, sample.writer);
+          }
+        },
+        sample.command);
+  }
+
+  // Realtime, step loop: delivers every reading and command that is due, and says when the next one will be.
+  Clock::time_point deliver_due_realtime() {
+    const double now = realtime_link_now();
+    double next = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < sensor_links_.size(); ++i) {
+      if (!sensor_links_[i].impaired()) continue;
+      deliver_due_readings(i, now);
+      next = std::min(next, sensor_links_[i].next_due());
+    }
+    std::vector<std::pair<std::size_t, CommandSample>> commands;
+    {
+      std::lock_guard<std::mutex> lock(barrier_.mutex);
+      std::vector<CommandSample> due;
+      for (std::size_t i = 0; i < command_links_.size(); ++i) {
+        if (!command_links_[i].impaired()) continue;
+        due.clear();
+        command_links_[i].take_due(now, due);
+        for (CommandSample& s : due) commands.emplace_back(i, std::move(s));
+        next = std::min(next, command_links_[i].next_due());
+      }
+    }
+    for (const auto& [i, s] : commands) take_command(i, s);
+    const double wait = std::min(next - now, 3600.0);
+    return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(wait, 0.0)));
+  }
+
+  static nlohmann::json link_json(const LinkReport& r) {
+    return {{"impaired", r.params.active()},
+            {"latency", r.params.latency},
+            {"jitter", r.params.jitter},
+            {"loss", r.params.loss},
+            {"bandwidth", r.params.bandwidth},
+            {"reorder", r.params.reorder},
+            {"sent", r.stats.sent},
+            {"delivered", r.stats.delivered},
+            {"dropped", r.stats.dropped},
+            {"delayed", r.stats.delayed},
+            {"reordered", r.stats.reordered},
+            {"superseded", r.superseded},
+            {"in_flight", r.queued},
+            {"mean_added_delay", r.mean_added_delay()}};
+  }
+
+  // Barrier::mutex held (command links).
+  nlohmann::json network_json(std::size_t i) const {
+    return {{"sensors", link_json(sensor_links_[i].report())}, {"commands", link_json(command_links_[i].report())}};
+  }
+
+  // Barrier::mutex held. Sums over robots; mean_added_delay weighted by deliveries.
+  nlohmann::json network_totals_json() const {
+    nlohmann::json out;
+    for (const LinkDirection direction : {LinkDirection::Sensors, LinkDirection::Commands}) {
+      std::uint64_t sent = 0, delivered = 0, dropped = 0, delayed = 0, reordered = 0, superseded = 0;
+      std::size_t in_flight = 0;
+      double added_delay = 0;
+      for (std::size_t i = 0; i < world_.robot_count(); ++i) {
+        const LinkReport r = direction == LinkDirection::Sensors ? sensor_links_[i].report()
+                                                                 : command_links_[i].report();
+        sent += r.stats.sent;
+        delivered += r.stats.delivered;
+        dropped += r.stats.dropped;
+        delayed += r.stats.delayed;
+        reordered += r.stats.reordered;
+        superseded += r.superseded;
+        in_flight += r.queued;
+        added_delay += r.stats.added_delay;
+      }
+      out[to_string(direction)] = {{"sent", sent},           {"delivered", delivered},
+                                   {"dropped", dropped},     {"delayed", delayed},
+                                   {"reordered", reordered}, {"superseded", superseded},
+                                   {"in_flight", in_flight},
+                                   {"mean_added_delay", delivered > 0 ? added_delay / delivered : 0.0}};
+    }
+    return out;
   }
 
   // ---- status and results ----------------------------------------------------------------------------------
@@ -702,8 +1023,10 @@ class Server {
                         {"commands_rejected", slot.rejected},
                         {"commands_rejected_by", rejections(slot)},
                         {"owner_pid", slot.owner.claimed ? slot.owner.pid : 0}});
+      robots.back()["network"] = network_json(i);
     }
     result["robots"] = robots;
+    result["network"] = network_totals_json();
     result["events"] = events_;
     std::ofstream(options_.out_dir + "/world_result.json") << result.dump(2) << "\n";
   }
@@ -712,6 +1035,11 @@ class Server {
   ServerOptions options_;
   World world_;
   Barrier barrier_;                // outlives the readers whose listeners fill it
+  std::vector<NetworkLink<SensorsSample>> sensor_links_;   // per robot; step loop only
+  std::vector<NetworkLink<CommandSample>> command_links_;  // per robot; under Barrier::mutex
+  std::vector<double> reading_arrival_;  // lockstep, per robot: when its newest delivered readings arrived, in
+                                         // ticks; under Barrier::mutex
+  const Clock::time_point link_clock_origin_ = Clock::now();  // realtime links' clock
   // Also filled by the listeners (under Barrier::mutex), so also declared before the readers: agents leaving at
   // shutdown still call them while the readers are being destroyed.
   std::vector<bool> owners_seen_;  // the robot has had an owner
