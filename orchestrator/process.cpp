@@ -125,10 +125,10 @@ void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
   }
 }
 
-std::vector<pid_t> ProcessGroup::killed_pids() const {
+std::vector<pid_t> ProcessGroup::unclean_exit_pids() const {
   std::vector<pid_t> pids;
   for (const auto& c : children_) {
-    if (c.exit && c.exit->signaled) pids.push_back(c.pid);
+    if (c.exit && (c.exit->signaled || c.exit->code != 0)) pids.push_back(c.pid);
   }
   return pids;
 }

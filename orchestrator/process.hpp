@@ -46,8 +46,9 @@ class ProcessGroup {
 
   const Child& child(std::size_t index) const { return children_[index]; }
   std::size_t size() const { return children_.size(); }
-  // Pids of children that did not exit on their own accord (killed by a signal).
-  std::vector<pid_t> killed_pids() const;
+  // Pids of children that did not exit 0: killed by a signal, or ended with an error (an abort inside Fast DDS, an
+  // uncaught exception...). Any of them may have left shared-memory segments behind (clean_stale_shm).
+  std::vector<pid_t> unclean_exit_pids() const;
 
  private:
   std::vector<Child> children_;

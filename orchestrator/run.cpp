@@ -261,10 +261,10 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
 
   // ---- stop everything, leave nothing behind --------------------------------------------------------------
   processes.stop_all(std::chrono::milliseconds(3000));
-  const wire::ShmCleanupReport cleanup = wire::clean_stale_shm(processes.killed_pids());
+  const wire::ShmCleanupReport cleanup = wire::clean_stale_shm(processes.unclean_exit_pids());
   const wire::ShmCleanupReport orphans = wire::remove_orphan_ports();
   if (!cleanup.removed.empty() || !orphans.removed.empty()) {
-    spdlog::info("removed {} stale shared-memory files left by killed processes",
+    spdlog::info("removed {} stale shared-memory files left by processes that did not exit cleanly",
                  cleanup.removed.size() + orphans.removed.size());
   }
 

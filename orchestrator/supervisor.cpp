@@ -30,7 +30,7 @@ void Supervisor::reap() {
       exits_.push_back({{"robot", agent.robot}, {"pid", c.pid}, {"exit", how}, {"wall_time", wall()},
                         {"time", have_status_ ? latest_.time() : 0.0}});
       spdlog::warn("agent {} (pid {}) exited ({}); see {}", agent.robot, c.pid, how, c.log_path);
-      if (c.exit->signaled) wire::clean_stale_shm({c.pid});
+      if (c.exit->signaled || c.exit->code != 0) wire::clean_stale_shm({c.pid});  // as unclean_exit_pids()
     }
   }
 }

@@ -28,7 +28,18 @@ TEST(ProcessGroup, ReportsExitCodeAndLogsOutput) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "hello");
-  EXPECT_TRUE(group.killed_pids().empty());
+  // An error exit may have left shared memory behind as much as a kill.
+  ASSERT_EQ(group.unclean_exit_pids().size(), 1u);
+  EXPECT_EQ(group.unclean_exit_pids()[0], group.child(i).pid);
+}
+
+TEST(ProcessGroup, OnlyAZeroExitCountsAsClean) {
+  ProcessGroup group;
+  const auto ok = group.start("ok", {"/bin/sh", "-c", "exit 0"}, log_path("ok"));
+  const auto bad = group.start("bad", {"/bin/sh", "-c", "exit 1"}, log_path("bad"));
+  ASSERT_TRUE(group.wait(ok, std::chrono::seconds(10)));
+  ASSERT_TRUE(group.wait(bad, std::chrono::seconds(10)));
+  EXPECT_EQ(group.unclean_exit_pids(), std::vector<pid_t>{group.child(bad).pid});
 }
 
 TEST(ProcessGroup, StopAllKillsWhatIgnoresSigterm) {
@@ -51,8 +62,8 @@ TEST(ProcessGroup, StopAllKillsWhatIgnoresSigterm) {
   ASSERT_TRUE(group.child(i).exit.has_value());
   EXPECT_TRUE(group.child(i).exit->signaled);
   EXPECT_EQ(group.child(i).exit->code, SIGKILL);
-  ASSERT_EQ(group.killed_pids().size(), 1u);
-  EXPECT_EQ(group.killed_pids()[0], group.child(i).pid);
+  ASSERT_EQ(group.unclean_exit_pids().size(), 1u);
+  EXPECT_EQ(group.unclean_exit_pids()[0], group.child(i).pid);
 }
 
 TEST(ProcessGroup, SigtermEndsAWellBehavedChild) {

@@ -9,3 +9,4 @@ swarm_add_test(test_rab_medium SOURCES test_rab_medium.cpp LIBS swarm_world_mode
 # world simulation tests (lead)
 swarm_add_test(test_impairment SOURCES test_impairment.cpp LIBS swarm_world_models)
 swarm_add_test(test_world SOURCES test_world.cpp LIBS swarm_world_sim)
+swarm_add_test(test_network_link SOURCES test_network_link.cpp LIBS swarm_world_models swarm_scenario)

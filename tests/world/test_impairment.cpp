@@ -31,6 +31,20 @@ TEST(DelayLine, FixedLatencyDelaysByExactlyThatMuch) {
   EXPECT_EQ(line.stats().delayed, 1u);
 }
 
+TEST(DelayLine, ReportsDueTimesAndTheAddedDelay) {
+  ImpairmentParams p;
+  p.latency = 0.05;
+  DelayLine<int> line(p, 1);
+  line.push(1.0, 7, 10);
+  line.push(2.0, 8, 10);
+  std::vector<int> out;
+  std::vector<double> due;
+  line.pop_due(3.0, out, &due);  // taken out late: the added delay is still the modelled one
+  EXPECT_EQ(out, (std::vector<int>{7, 8}));
+  EXPECT_EQ(due, (std::vector<double>{1.05, 2.05}));
+  EXPECT_NEAR(line.stats().added_delay, 0.1, 1e-12);
+}
+
 TEST(DelayLine, JitterStaysInItsWindowAndKeepsOrder) {
   ImpairmentParams p;
   p.latency = 0.02;
