@@ -15,6 +15,7 @@
 #include <memory>
 #include <string_view>
 #include <system_error>
+#include <unordered_set>
 #include <variant>
 
 #include "scenario/placement.hpp"
@@ -104,9 +105,6 @@ constexpr std::size_t kMaxAttributes = 100;    // per element; see RawTextCheck
 constexpr std::size_t kMaxParamValueLength = 1024;
 constexpr std::size_t kMaxRobotIdLength = 15;
 constexpr std::size_t kMaxOtherIdLength = 63;
-// Box tests (draws times boxes + 1) that placing every <distribute> may take: about a second. 10000 robots among
-// 1000 boxes fit in it at 10 draws each; the thesis takes a few dozen.
-constexpr std::uint64_t kMaxPlacementWork = 100'000'000;
 
 // Allowed ranges, as the struct comments in scenario.hpp state them. Defaults live in the struct initialisers.
 const RealRange kLength{0, 1e7};  // s; 0 = unbounded
@@ -692,6 +690,16 @@ class Loader {
     };
     // A separate stream from placement's: adding a fault never moves a robot.
     detail::PlacementRng rng(scenario_.experiment.random_seed ^ 0x6661756c74735eedULL);
+    // Robot ids looked up once, not by a scan per fault (up to kMaxFaults of them).
+    std::unordered_set<std::string> robot_ids;
+    for (const RobotDef& robot : scenario_.robots) robot_ids.insert(robot.id);
+    auto check_count = [&](const XMLElement& e, const char* attribute) {
+      if (scenario_.faults.size() > kMaxFaults) {
+        reader_.fail_attribute(e, attribute, "more than " + std::to_string(kMaxFaults) + " faults",
+                               "at most " + std::to_string(kMaxFaults) + " <fault>s and chaos faults together: " +
+                                   "a smaller rate or window, or fewer <fault>s");
+      }
+    };
     for (const XMLElement* e = faults.FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
       reader_.allow_no_children(*e);
       if (std::string(e->Name()) == "fault") {
@@ -700,10 +708,11 @@ class Loader {
         fault.time = reader_.required_real(*e, "time", kFaultTime);
         fault.action = action_of(*e);
         fault.robot = reader_.required_text(*e, "robot", "a robot id");
-        if (scenario_.find_robot(fault.robot) == nullptr) {
+        if (robot_ids.count(fault.robot) == 0) {
           reader_.fail_attribute(*e, "robot", "no robot " + quoted(fault.robot), "the id of a robot in <arena>");
         }
         scenario_.faults.push_back(fault);
+        check_count(*e, "time");
         continue;
       }
       reader_.allow_attributes(*e, {"action", "rate", "start", "end", "restart_after"});
@@ -727,9 +736,7 @@ class Loader {
                                                                                       : FaultAction::Restart,
                                       robot, true});
         }
-        if (scenario_.faults.size() > 100000) {
-          reader_.fail_attribute(*e, "rate", "more than 100000 faults", "a smaller rate or window");
-        }
+        check_count(*e, "rate");
       }
     }
     std::stable_sort(scenario_.faults.begin(), scenario_.faults.end(),
@@ -817,6 +824,7 @@ class Loader {
     detail::PlacementRng rng(scenario_.experiment.random_seed);
     std::vector<std::vector<RobotDef>> generated(entries_.size());
     std::uint64_t placement_work = 0;  // draws times (boxes + 1), against kMaxPlacementWork
+    std::uint64_t placement_draws = 0;
     for (std::size_t e = 0; e < entries_.size(); ++e) {
       const auto* distribution = std::get_if<Distribution>(&entries_[e]);
       if (distribution == nullptr) continue;
@@ -830,12 +838,14 @@ class Loader {
           placement_work += 1 + scenario_.arena.boxes.size();
           if (placement_work > kMaxPlacementWork) {
             reader_.fail_attribute(*distribution->entity, "quantity",
-                                   "placement takes too long: more than " + std::to_string(kMaxPlacementWork) +
-                                       " box tests before " + std::string(to_string(robot.kind)) + " " + quoted(id) +
-                                       " found a free pose",
+                                   "placement takes too long: budget of " + std::to_string(kMaxPlacementWork) +
+                                       " box tests spent after " + std::to_string(placement_draws) + " draws among " +
+                                       std::to_string(scenario_.arena.boxes.size()) + " boxes, before " +
+                                       std::string(to_string(robot.kind)) + " " + quoted(id) + " found a free pose",
                                    "a distribution where most draws fit: widen it, lower quantity or max_trials, "
                                    "or use fewer boxes");
           }
+          ++placement_draws;
           robot.position = distribution->position.sample(rng);
           robot.yaw = detail::yaw_from_degrees(distribution->orientation.sample(rng).x());
           last = occupancy.check(robot);

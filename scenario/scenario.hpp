@@ -142,6 +142,14 @@ struct Scenario {
   const RobotDef* find_robot(const std::string& id) const;
 };
 
+// The loader's work budget for `distribute` (a count, so the limit is the same on every machine): every draw of
+// a pose is tested against every box and the arena, and all the <distribute>s of a file together may make at most
+// kMaxPlacementWork such tests, i.e. kMaxPlacementWork / (1 + boxes) draws. 10000 robots among 1000 boxes fit in
+// it at 10 draws each, the thesis takes a few dozen; it takes about a second. A file that needs more is refused
+// ("placement takes too long"), as are files over kMaxFaults scheduled faults (fixed ones and chaos together).
+inline constexpr std::uint64_t kMaxPlacementWork = 100'000'000;
+inline constexpr std::size_t kMaxFaults = 100'000;
+
 struct LoadOptions {
   std::optional<std::uint64_t> seed;  // overrides framework/experiment/@random_seed
 };

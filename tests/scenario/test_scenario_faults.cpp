@@ -1,6 +1,8 @@
 // The fault schedule of <cosimulation><faults>: fixed faults, chaos expanded from the seed, and its errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "scenario/scenario.hpp"
 
 namespace swarm::scenario {
@@ -101,6 +103,23 @@ TEST(ScenarioFaults, ErrorsNameTheElementAndTheAllowedValues) {
   EXPECT_NE(e.find("extra"), std::string::npos) << e;
   e = error_of(with_faults(R"(<outage time="1"/>)"));
   EXPECT_NE(e.find("outage"), std::string::npos) << e;
+}
+
+// The schedule has a count limit (scenario.hpp kMaxFaults), for fixed faults and chaos together.
+TEST(ScenarioFaults, AtMostTheDocumentedNumberOfFaults) {
+  std::string faults;
+  for (std::size_t i = 0; i < kMaxFaults; ++i) {
+    faults += "<fault time=\"" + std::to_string(i % 60) + "\" action=\"stop\" robot=\"fb" + std::to_string(i % 3) + "\"/>";
+  }
+  const Scenario full = parse_scenario(with_faults(faults), "faults.argos");
+  EXPECT_EQ(full.faults.size(), kMaxFaults);
+  EXPECT_TRUE(std::is_sorted(full.faults.begin(), full.faults.end(),
+                             [](const FaultDef& a, const FaultDef& b) { return a.time < b.time; }));
+  std::string e = error_of(with_faults(faults + R"(<fault time="1" action="kill" robot="fb1"/>)"));
+  EXPECT_NE(e.find("fault[100001]@time: more than " + std::to_string(kMaxFaults) + " faults"), std::string::npos) << e;
+  // Chaos on top of fixed faults counts against the same limit.
+  e = error_of(with_faults(faults + R"(<chaos action="kill" rate="10" end="50"/>)"));
+  EXPECT_NE(e.find("chaos@rate: more than " + std::to_string(kMaxFaults) + " faults"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -354,7 +354,8 @@ TEST(ScenarioFuzzHostile, TensOfThousandsOfControllers) {
 }
 
 // 10000 robots drawn over a 10 km arena whose 1000 boxes leave one 200 m x 200 m hole: every robot fits within
-// max_trials, after a few thousand draws each tested against every box, which took about 5 minutes.
+// max_trials, after a few thousand draws each tested against every box, which took about 5 minutes. The loader's
+// budget is a count of box tests (scenario.hpp), so the test checks the count the loader stopped at, not a clock.
 TEST(ScenarioFuzzHostile, PlacementThatWouldTakeMinutes) {
   std::string boxes;
   for (int i = 0; i < 996; ++i) {
@@ -369,8 +370,14 @@ TEST(ScenarioFuzzHostile, PlacementThatWouldTakeMinutes) {
       "<distribute><position method=\"uniform\" min=\"-4999,-4999,0\" max=\"4999,4999,0\"/>"
       "<orientation method=\"constant\" values=\"0,0,0\"/><entity quantity=\"10000\" max_trials=\"100000\">"
       "<foot-bot id=\"fb\"><controller config=\"sdl\"/></foot-bot></entity></distribute>";
-  expect_refused_quickly(scenario_with(kController, "size=\"10000,10000,2\"", boxes + distribute),
-                         "placement takes too long");
+  const std::uint64_t draws = kMaxPlacementWork / (1 + 1000);  // every draw tested against the arena and 1000 boxes
+  const Outcome outcome = try_parse(scenario_with(kController, "size=\"10000,10000,2\"", boxes + distribute), kName);
+  EXPECT_TRUE(outcome.violation.empty()) << outcome.violation;
+  ASSERT_FALSE(outcome.loaded);
+  EXPECT_NE(outcome.message.find("placement takes too long: budget of " + std::to_string(kMaxPlacementWork) +
+                                 " box tests spent after " + std::to_string(draws) + " draws among 1000 boxes"),
+            std::string::npos)
+      << outcome.message;
 }
 
 TEST(ScenarioFuzzHostile, FileOverSixteenMegabytes) {
