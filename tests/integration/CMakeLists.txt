@@ -10,3 +10,5 @@ swarm_add_test(test_rogue_publisher SOURCES test_rogue_publisher.cpp LIBS swarm_
 add_dependencies(test_rogue_publisher swarm swarm_world swarm_agent)
 swarm_add_test(test_duplicate_agent SOURCES test_duplicate_agent.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
 add_dependencies(test_duplicate_agent swarm swarm_world swarm_agent)
+swarm_add_test(test_network_impairment SOURCES test_network_impairment.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 400 SERIAL)
+add_dependencies(test_network_impairment swarm swarm_world swarm_agent)
