@@ -63,6 +63,20 @@ TEST_F(SummaryOfSyntheticRun, KeepsEveryKeyAndAddsConvergence) {
   EXPECT_DOUBLE_EQ(s["arena"]["size"][0].get<double>(), 8.0);
 }
 
+// The world's network counters reach messages.network as they are (robots[] carries the per-robot ones).
+TEST_F(SummaryOfSyntheticRun, CarriesTheNetworkCounters) {
+  world_result["network"] = {{"commands", {{"sent", 100}, {"dropped", 21}, {"delivered", 79}}},
+                             {"sensors", {{"sent", 100}, {"dropped", 0}, {"delivered", 100}}}};
+  world_result["robots"] = {{{"id", "fb0"}, {"network", world_result["network"]}}};
+  const nlohmann::json s = make_summary(scenario, world_result, trajectories, nlohmann::json::array());
+  EXPECT_EQ(s["messages"]["network"], world_result["network"]);
+  EXPECT_EQ(s["robots"][0]["network"]["commands"]["dropped"], 21);
+  // A world that reports none (an older swarm_world) gives an empty object, not a missing key.
+  world_result.erase("network");
+  EXPECT_EQ(make_summary(scenario, world_result, trajectories, nlohmann::json::array())["messages"]["network"],
+            nlohmann::json::object());
+}
+
 TEST_F(SummaryOfSyntheticRun, NeverConvergedIsNull) {
   // Cut the run at 2.5 s: neither group is in band at its end.
   TimelineOptions options;
