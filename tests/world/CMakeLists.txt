@@ -15,3 +15,4 @@ swarm_add_test(test_latency_histogram SOURCES test_latency_histogram.cpp LIBS sw
 swarm_add_test(test_ground SOURCES test_ground.cpp LIBS swarm_world_models)
 swarm_add_test(test_omnidirectional_camera SOURCES test_omnidirectional_camera.cpp LIBS swarm_world_models)
 swarm_add_test(test_world_devices SOURCES test_world_devices.cpp LIBS swarm_world_sim)
+swarm_add_test(test_network_link SOURCES test_network_link.cpp LIBS swarm_world_models swarm_scenario)
