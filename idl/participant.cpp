@@ -13,7 +13,13 @@ int default_domain() {
   return 42;
 }
 
-Participant::Participant(const ParticipantOptions& options) {
+bool udp_only_from_environment() {
+  const char* env = std::getenv("SWARM_TRANSPORT");
+  return env != nullptr && std::string(env) == "udp";
+}
+
+Participant::Participant(const ParticipantOptions& options)
+    : udp_only_(options.udp_only || udp_only_from_environment()) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   factory->get_default_participant_qos(qos);  // honours an XML profile given by FASTRTPS_DEFAULT_PROFILES_FILE
@@ -26,7 +32,7 @@ Participant::Participant(const ParticipantOptions& options) {
   qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(60, 0);
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(5, 0);
-  if (options.udp_only) {
+  if (udp_only_) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
@@ -63,14 +69,18 @@ dds::Topic* Participant::find_or_create_topic(const std::string& name, dds::Type
 
 dds::DataWriter* Participant::create_writer(dds::Topic* topic, const dds::DataWriterQos& qos,
                                             dds::DataWriterListener* listener) {
-  dds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener);
+  dds::DataWriterQos effective = qos;
+  if (udp_only_) effective.data_sharing().off();  // data-sharing is shared memory too
+  dds::DataWriter* writer = publisher_->create_datawriter(topic, effective, listener);
   if (writer == nullptr) throw WireError("cannot create writer on " + topic->get_name());
   return writer;
 }
 
 dds::DataReader* Participant::create_reader(dds::Topic* topic, const dds::DataReaderQos& qos,
                                             dds::DataReaderListener* listener) {
-  dds::DataReader* reader = subscriber_->create_datareader(topic, qos, listener);
+  dds::DataReaderQos effective = qos;
+  if (udp_only_) effective.data_sharing().off();
+  dds::DataReader* reader = subscriber_->create_datareader(topic, effective, listener);
   if (reader == nullptr) throw WireError("cannot create reader on " + topic->get_name());
   return reader;
 }

@@ -40,6 +40,12 @@ struct ParticipantOptions {
 // Domain id used when neither a command-line flag nor SWARM_DOMAIN says otherwise.
 int default_domain();
 
+// SWARM_TRANSPORT=udp makes every participant of the process UDP only, with data-sharing off on all its writers
+// and readers: no shared memory at all (`swarm run --transport udp` sets it for a whole run). Slower, but a
+// process frozen (SIGSTOP) while it holds a shared-memory lock cannot time out a peer's Fast DDS thread, which
+// aborts that peer (docs/robustness.md). Unset or "shm": shared memory and data-sharing, the fast default.
+bool udp_only_from_environment();
+
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& options);
@@ -66,6 +72,7 @@ class Participant {
  private:
   dds::Topic* find_or_create_topic(const std::string& name, dds::TypeSupport& type);
 
+  bool udp_only_ = false;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;

@@ -191,6 +191,12 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   spdlog::info("{}: {} robots, {} mode, {} s, seed {}, DDS domain {}", options.scenario_path,
                scenario.robots.size(), mode, duration, seed, domain);
 
+  if (options.transport == "udp") {
+    ::setenv("SWARM_TRANSPORT", "udp", 1);  // inherited by the world and every agent (idl/participant.hpp)
+  } else if (options.transport != "shm") {
+    std::cerr << "swarm: error: --transport '" << options.transport << "' (allowed: shm, udp)\n";
+    return 2;
+  }
   ProcessGroup processes;
   if (!discovery_server.empty()) {
     // One server per run, on a port of the run's own (domains differ between concurrent runs). Started first
@@ -343,6 +349,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list, timeline);
   summary["domain"] = domain;
   summary["discovery"] = discovery;
+  summary["transport"] = options.transport;
   summary["faults"]["injected"] = supervisor.injected();
   summary["faults"]["agent_exits"] = supervisor.exits();
   std::ofstream(options.out_dir + "/summary.json") << summary.dump(2) << "\n";

@@ -198,14 +198,20 @@ class ControlStep {
       spdlog::info("{}: the world takes commands from agent pid {}; answering until it is seen alive",
                    options_.robot_id, sample.owner().pid());
     }
-    if (last_tick_ && sample.tick() == *last_tick_) return;  // already answered
+    if (last_tick_ && sample.tick() == *last_tick_) {
+      // The world wrote this tick again: it has not seen the answer (the start-up handshake of world_server.cpp).
+      // Write the same answer again; a repeated answer changes nothing at the world.
+      if (last_command_) commands_.write(*last_command_);
+      return;
+    }
     if (last_tick_ && sample.time() < last_time_) {
       spdlog::info("{}: the world restarted (tick {} after {})", options_.robot_id, sample.tick(), *last_tick_);
     }
     last_tick_ = sample.tick();
     last_time_ = sample.time();
     const auto actions = controller_.step(to_readings(sample));
-    commands_.write(to_command(options_.robot_id, sample.tick(), actions));
+    last_command_ = to_command(options_.robot_id, sample.tick(), actions);
+    commands_.write(*last_command_);
     ++answered_;
   }
 
@@ -241,6 +247,7 @@ class ControlStep {
   bool world_lost_ = false;
   std::uint64_t answered_ = 0;
   std::optional<int> exit_code_;
+  std::optional<CommandMsg> last_command_;  // the answer to last_tick_
 };
 
 template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandType, class Controller>

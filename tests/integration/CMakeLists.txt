@@ -18,3 +18,5 @@ swarm_add_test(test_golden_trajectory SOURCES test_golden_trajectory.cpp LIBS sw
 add_dependencies(test_golden_trajectory swarm swarm_world swarm_agent)
 swarm_add_test(test_network_impairment SOURCES test_network_impairment.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 400 SERIAL)
 add_dependencies(test_network_impairment swarm swarm_world swarm_agent)
+swarm_add_test(test_udp_transport SOURCES test_udp_transport.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
+add_dependencies(test_udp_transport swarm swarm_world swarm_agent)

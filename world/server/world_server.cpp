@@ -80,7 +80,7 @@ struct CommandSlot {
   int alive_writers = 0;           // DDS liveliness of the agent's command writer
   bool liveliness_reported = false;  // DDS has told us about the writer's liveliness at least once
   std::optional<Clock::time_point> owing_since;  // published readings it has not answered since then
-  std::uint64_t received = 0, missed = 0, rejected = 0, late = 0;
+  std::uint64_t received = 0, missed = 0, rejected = 0, late = 0, repeated = 0;
   Clock::time_point published_at{};  // when this robot's readings of the current tick were written
 };
 
@@ -466,6 +466,12 @@ class Server {
       refuse_writer(i, writer, agent_pid);
       return reject(Rejection::NotOwner);
     } else if (stale) {
+      // The owner answering its newest tick again is the start-up handshake's repeat (resend_startup_readings),
+      // not a bad command.
+      if (tick == slot.last_tick) {
+        ++slot.repeated;
+        return nullptr;
+      }
       return reject(Rejection::StaleOrDuplicate);
     }
     slot.heard = true;
@@ -621,13 +627,20 @@ class Server {
     const double allowed = barrier_.tick == 0 ? options_.startup_timeout : scenario_.cosim.tick_deadline;
     const Clock::time_point deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(allowed));
+    auto next_resend = Clock::now() + kStartupResendPeriod;
     std::unique_lock<std::mutex> lock(barrier_.mutex);
     while (!stop && barrier_.answered < responsive_count()) {
       // The stop flag is set from a signal handler, which cannot notify; wake up now and then to see it.
       const Clock::time_point wake = std::min<Clock::time_point>(
-          deadline, Clock::now() + std::chrono::milliseconds(100));
+          {deadline, Clock::now() + std::chrono::milliseconds(100), next_resend});
       barrier_.arrived.wait_until(lock, wake);
       if (Clock::now() >= deadline) break;
+      if (barrier_.tick == 0 && Clock::now() >= next_resend) {
+        lock.unlock();
+        resend_startup_readings();
+        lock.lock();
+        next_resend = Clock::now() + kStartupResendPeriod;
+      }
     }
     // Whoever was waited for and did not answer missed this tick, and is not waited for again until it answers.
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
@@ -640,6 +653,31 @@ class Server {
         }
         slot.responsive = false;
       }
+    }
+  }
+
+  // The start-up handshake (shared/notes/fast-dds-at-scale.md, pitfalls 8 and 9): an agent whose command writer
+  // matched the world's reader after it wrote its tick-0 answer may have that answer sit unseen in its
+  // data-sharing pool until its next write, which would only come with tick 1. So tick 0's readings are written
+  // again to every agent that has not answered, every kStartupResendPeriod; the agent answers a repeated tick by
+  // writing its answer again (robot_agent/node/agent_node.cpp), and that write is seen. Step loop, no lock held.
+  static constexpr std::chrono::milliseconds kStartupResendPeriod{250};
+  void resend_startup_readings() {
+    std::vector<std::size_t> owing;
+    {
+      std::lock_guard<std::mutex> lock(barrier_.mutex);
+      for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
+        if (!barrier_.answered_tick[i] && barrier_.slots[i].responsive) owing.push_back(i);
+      }
+    }
+    for (std::size_t i : owing) {
+      if (sensor_links_[i].impaired()) continue;  // what an impaired link delivers is its business
+      if (world_.robot(i).kind == RobotKind::FootBot) {
+        write_readings(i, foot_bot_msgs_[i]);
+      } else {
+        write_readings(i, eye_bot_msgs_[i]);
+      }
+      ++startup_resends_;
     }
   }
 
@@ -1059,6 +1097,7 @@ class Server {
                                      {"publish", profile_sum_.publish / n},
                                      {"waiting_for_agents", wait_ms_total_ / n}};
     result["tick_wall_ms"] = latency_json(tick_wall_);
+    result["startup_resends"] = startup_resends_;
     // Start-up, wall seconds from the world's run start (its participant exists, the scenario is loaded):
     // every agent matched both ways, then tick 0 answered by all. The epoch time lets a harness that knows when
     // it launched `swarm run` compute the whole start-up.
@@ -1078,6 +1117,7 @@ class Server {
                         {"commands_received", slot.received},
                         {"commands_missed", slot.missed},
                         {"commands_late", slot.late},
+                        {"commands_repeated", slot.repeated},
                         {"commands_rejected", slot.rejected},
                         {"commands_rejected_by", rejections(slot)},
                         {"owner_pid", slot.owner.claimed ? slot.owner.pid : 0}});
@@ -1117,6 +1157,7 @@ class Server {
   double wall_seconds_ = 0;
   double wait_ms_total_ = 0;
   LatencyHistogram tick_wall_;  // publish to status, per tick (main thread only)
+  std::uint64_t startup_resends_ = 0;  // tick-0 readings written again (resend_startup_readings)
   struct {
     double all_matched = 0, first_tick_answered = 0, first_tick_answered_epoch = 0;
   } startup_;
