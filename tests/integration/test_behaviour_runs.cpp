@@ -89,8 +89,10 @@ BehaviourRun run_behaviour(const Behaviour& b) {
   const auto shm_before = shm_files();
   const int domain = test_domain(b.domain_offset);
   StatusProbe probe(domain);
+  // Simple discovery, whatever the size: the probe is an ordinary participant, and a run with a discovery server
+  // (`--discovery auto` above 16 robots) is only visible to the server's clients.
   SwarmCli cli({"run", source("experiments/" + b.scenario), "--out", out, "--duration", std::to_string(b.duration),
-                "--domain", std::to_string(domain), "--quiet"},
+                "--domain", std::to_string(domain), "--discovery", "simple", "--quiet"},
                out + "/swarm.log");
 
   // While it runs: one world and one agent process per robot, children of the orchestrator.

@@ -30,7 +30,8 @@ ControllerContext context_for(const std::string& id) {
 }
 
 TEST(Registry, ListsEveryController) {
-  ASSERT_EQ(controller_registry().size(), 8u);
+  ASSERT_EQ(controller_registry().size(), 9u);
+  ASSERT_NE(find_controller("footbot_diffusion"), nullptr);
   ASSERT_NE(find_controller("spring_damper_line"), nullptr);
   ASSERT_NE(find_controller("eye_bot_circle"), nullptr);
   EXPECT_EQ(find_controller("nope"), nullptr);
