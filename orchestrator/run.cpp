@@ -134,6 +134,21 @@ nlohmann::json read_json(const std::string& path) {
 
 }  // namespace
 
+std::vector<std::string> agent_argv(const scenario::Scenario& scenario, const scenario::RobotDef& robot,
+                                    const std::string& bin_dir, int domain) {
+  const scenario::ControllerDef* def = scenario.find_controller(robot.controller);
+  if (def == nullptr) throw std::invalid_argument("robot " + robot.id + " has no controller definition");
+  std::vector<std::string> argv = {bin_dir + "/swarm_agent", "--id", robot.id, "--controller", def->name,
+                                   "--seed", std::to_string(scenario.experiment.random_seed),
+                                   "--domain", std::to_string(domain),
+                                   "--tick-period", format_number(1.0 / scenario.experiment.ticks_per_second)};
+  for (const auto& [name, value] : def->params) {
+    argv.push_back("--param");
+    argv.push_back(name + "=" + value);
+  }
+  return argv;
+}
+
 int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   // ---- everything is checked before any process starts ----------------------------------------------------
   scenario::Scenario scenario;
@@ -225,17 +240,10 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
          "--startup-timeout", format_number(options.startup_timeout)},
         options.out_dir + "/logs/world.log");
     for (const auto& robot : scenario.robots) {
-      const scenario::ControllerDef* def = scenario.find_controller(robot.controller);
       AgentEntry entry;
       entry.robot = robot.id;
       entry.kind = scenario::to_string(robot.kind);
-      entry.argv = {bin_dir + "/swarm_agent", "--id", robot.id, "--controller", def->name,
-                    "--seed", std::to_string(seed), "--domain", std::to_string(domain),
-                    "--tick-period", format_number(1.0 / scenario.experiment.ticks_per_second)};
-      for (const auto& [name, value] : def->params) {
-        entry.argv.push_back("--param");
-        entry.argv.push_back(name + "=" + value);
-      }
+      entry.argv = agent_argv(scenario, robot, bin_dir, domain);
       entry.child = processes.start(robot.id, entry.argv, options.out_dir + "/logs/" + robot.id + ".log");
       agents.push_back(std::move(entry));
     }

@@ -5,6 +5,9 @@
 #include <atomic>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "scenario/scenario.hpp"
 
 namespace swarm::orchestrator {
 
@@ -36,6 +39,10 @@ inline std::string effective_discovery(const std::string& requested, std::size_t
   if (requested != "auto") return requested;
   return robots > kAutoDiscoveryServerRobots ? "server" : "simple";
 }
+
+// The command line of robot's agent, as a run starts it (and as a test or a hardware set-up can start one by hand).
+std::vector<std::string> agent_argv(const scenario::Scenario& scenario, const scenario::RobotDef& robot,
+                                    const std::string& bin_dir, int domain);
 
 // Returns the process exit code: 0 completed, 1 the run failed, 2 bad input (nothing was started),
 // 130 interrupted.

@@ -21,6 +21,32 @@ namespace {
 namespace msg = swarm_msgs::msg;
 using Clock = std::chrono::steady_clock;
 
+// The newest readings sample, handed from the DDS listener thread to the control loop.
+template <class Sample>
+class Mailbox {
+ public:
+  void put(const Sample& sample) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      latest_ = sample;
+    }
+    ready_.notify_one();
+  }
+  // Waits up to `timeout` for a sample; the control loop also needs to wake to see a stop request.
+  std::optional<Sample> take(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait_for(lock, timeout, [this] { return latest_.has_value(); });
+    std::optional<Sample> out;
+    out.swap(latest_);
+    return out;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::optional<Sample> latest_;
+};
+
 std::vector<RabReading> to_readings(const std::vector<msg::RabPacket>& packets) {
   std::vector<RabReading> out(packets.size());
   for (std::size_t i = 0; i < packets.size(); ++i) {
@@ -53,10 +79,6 @@ FootBotReadings to_readings(const msg::FootBotSensors& in) {
   }
   for (std::size_t g = 0; g < kGroundSensors; ++g) out.ground[g] = in.ground()[g];
   out.rab = to_readings(in.rab());
-  out.camera.reserve(in.camera().size());
-  for (const msg::Blob& blob : in.camera()) {
-    out.camera.push_back(BlobReading{Rgb{blob.r(), blob.g(), blob.b()}, blob.distance(), blob.angle()});
-  }
   return out;
 }
 
@@ -166,103 +188,73 @@ OwnerWatch::Participant guid_prefix(const wire::Participant& participant) {
   return out;
 }
 
-// The control loop, the same for both kinds: readings in, the controller steps, the command for that tick out.
-// It runs in the DDS listener thread that delivers the readings, so a tick wakes the agent once (a hand-over to
-// a control thread would cost a second wake-up and a copy of the sample per tick; bench/RESULTS.md). The main
-// thread only waits for the end: a stop request, or this agent losing its robot to another agent, and says so
-// when the world has gone quiet.
-template <class SensorsMsg, class CommandMsg, class CommandWriter, class Controller>
-class ControlStep {
- public:
-  ControlStep(const AgentOptions& options, Controller& controller, CommandWriter& commands,
-              const OwnerWatch::Participant& self)
-      : options_(options), controller_(controller), commands_(commands), owner_(self) {}
-
-  // One readings sample (DDS listener thread).
-  void on_readings(const SensorsMsg& sample) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (exit_code_) return;
-    last_reading_ = Clock::now();
-    if (world_lost_) {
-      world_lost_ = false;
-      spdlog::info("{}: readings again at tick {}", options_.robot_id, sample.tick());
-    }
-    const bool was_contested = owner_.contested();
-    if (const auto winner = owner_.lost_to(sample.owner())) {
-      spdlog::error("another agent owns {} (pid {}); exiting", options_.robot_id, *winner);
-      exit_code_ = kExitAnotherAgentOwnsRobot;
-      ended_.notify_all();
-      return;
-    }
-    if (owner_.contested() && !was_contested) {
-      spdlog::info("{}: the world takes commands from agent pid {}; answering until it is seen alive",
-                   options_.robot_id, sample.owner().pid());
-    }
-    if (last_tick_ && sample.tick() == *last_tick_) {
-      // The world wrote this tick again: it has not seen the answer (the start-up handshake of world_server.cpp).
-      // Write the same answer again; a repeated answer changes nothing at the world.
-      if (last_command_) commands_.write(*last_command_);
-      return;
-    }
-    if (last_tick_ && sample.time() < last_time_) {
-      spdlog::info("{}: the world restarted (tick {} after {})", options_.robot_id, sample.tick(), *last_tick_);
-    }
-    last_tick_ = sample.tick();
-    last_time_ = sample.time();
-    const auto actions = controller_.step(to_readings(sample));
-    last_command_ = to_command(options_.robot_id, sample.tick(), actions);
-    commands_.write(*last_command_);
-    ++answered_;
-  }
-
-  // Main thread: blocks until stop or an exit decided by on_readings(); returns the exit code.
-  int wait(const std::atomic<bool>& stop) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!stop && !exit_code_) {
-      // The stop flag is set from a signal handler, which cannot notify; look at it now and then.
-      ended_.wait_for(lock, std::chrono::milliseconds(100));
-      if (last_tick_ && !world_lost_ &&
-          std::chrono::duration<double>(Clock::now() - last_reading_).count() > options_.world_timeout) {
-        world_lost_ = true;
-        spdlog::warn("{}: no readings for {:.1f} s; waiting for the world to come back", options_.robot_id,
-                     options_.world_timeout);
-      }
-    }
-    if (exit_code_) return *exit_code_;
-    exit_code_ = 0;  // readings that still arrive while the reader is torn down are ignored
-    spdlog::info("{}: stopping after {} commands", options_.robot_id, answered_);
-    return 0;
-  }
-
- private:
-  const AgentOptions& options_;
-  Controller& controller_;
-  CommandWriter& commands_;
-  std::mutex mutex_;
-  std::condition_variable ended_;
-  OwnerWatch owner_;
-  std::optional<std::uint32_t> last_tick_;
-  double last_time_ = -1;
-  Clock::time_point last_reading_ = Clock::now();
-  bool world_lost_ = false;
-  std::uint64_t answered_ = 0;
-  std::optional<int> exit_code_;
-  std::optional<CommandMsg> last_command_;  // the answer to last_tick_
-};
-
+// The control loop, the same for both kinds: wait for readings, step the controller, answer with the tick.
+// It runs in its own thread, not in the DDS listener, and the listener only copies. Stepping inside the listener
+// (tried: one wake-up less per tick) was followed once in CI by the world aborting on a Fast DDS interprocess
+// lock timeout right after an agent was SIGKILLed; suspected: the agent died inside Fast DDS's data-sharing
+// listener while holding a shared lock, which the longer callback made likely. Not proven, so the short
+// callback stays.
 template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandType, class Controller>
 int control_loop(const AgentOptions& options, Controller& controller, const std::atomic<bool>& stop) {
   wire::Participant participant(wire::ParticipantOptions{options.domain, "swarm_agent_" + options.robot_id});
-  using CommandWriter = wire::Writer<CommandMsg, CommandType>;
-  CommandWriter commands(participant, wire::command_topic(options.robot_id), wire::command_writer_qos());
-  ControlStep<SensorsMsg, CommandMsg, CommandWriter, Controller> step(options, controller, commands,
-                                                                      guid_prefix(participant));
-  // Declared after `step`, so destroyed first: no listener call reaches a destroyed step.
+  Mailbox<SensorsMsg> mailbox;
+  wire::Writer<CommandMsg, CommandType> commands(participant, wire::command_topic(options.robot_id),
+                                                 wire::command_writer_qos());
   wire::Reader<SensorsMsg, SensorsType> sensors(participant, wire::sensors_topic(options.robot_id),
                                                 wire::sensors_reader_qos(),
-                                                [&step](const SensorsMsg& sample) { step.on_readings(sample); });
+                                                [&mailbox](const SensorsMsg& sample) { mailbox.put(sample); });
   spdlog::info("{}: controller '{}' ready", options.robot_id, options.controller);
-  return step.wait(stop);
+  OwnerWatch owner(guid_prefix(participant));
+
+  std::optional<std::uint32_t> last_tick;
+  double last_time = -1;
+  auto last_reading = Clock::now();
+  bool world_lost = false;
+  std::uint64_t answered = 0;
+  std::optional<CommandMsg> last_command;  // the answer to last_tick
+  while (!stop) {
+    std::optional<SensorsMsg> sample = mailbox.take(std::chrono::milliseconds(100));
+    if (!sample) {
+      if (last_tick && !world_lost &&
+          std::chrono::duration<double>(Clock::now() - last_reading).count() > options.world_timeout) {
+        world_lost = true;
+        spdlog::warn("{}: no readings for {:.1f} s; waiting for the world to come back", options.robot_id,
+                     options.world_timeout);
+      }
+      continue;
+    }
+    last_reading = Clock::now();
+    if (world_lost) {
+      world_lost = false;
+      spdlog::info("{}: readings again at tick {}", options.robot_id, sample->tick());
+    }
+    const bool was_contested = owner.contested();
+    if (const auto winner = owner.lost_to(sample->owner())) {
+      spdlog::error("another agent owns {} (pid {}); exiting", options.robot_id, *winner);
+      return kExitAnotherAgentOwnsRobot;
+    }
+    if (owner.contested() && !was_contested) {
+      spdlog::info("{}: the world takes commands from agent pid {}; answering until it is seen alive",
+                   options.robot_id, sample->owner().pid());
+    }
+    if (last_tick && sample->tick() == *last_tick) {
+      // The world wrote this tick again: it has not seen the answer (the start-up handshake of world_server.cpp).
+      // Write the same answer again; a repeated answer changes nothing at the world.
+      if (last_command) commands.write(*last_command);
+      continue;
+    }
+    if (last_tick && sample->time() < last_time) {
+      spdlog::info("{}: the world restarted (tick {} after {})", options.robot_id, sample->tick(), *last_tick);
+    }
+    last_tick = sample->tick();
+    last_time = sample->time();
+    const auto actions = controller.step(to_readings(*sample));
+    last_command = to_command(options.robot_id, sample->tick(), actions);
+    commands.write(*last_command);
+    ++answered;
+  }
+  spdlog::info("{}: stopping after {} commands", options.robot_id, answered);
+  return 0;
 }
 
 }  // namespace
