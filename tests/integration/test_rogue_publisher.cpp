@@ -10,6 +10,7 @@
 #include <signal.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <condition_variable>
@@ -31,8 +32,11 @@ namespace {
 namespace msg = swarm_msgs::msg;
 namespace dds = eprosima::fastdds::dds;
 
-constexpr const char* kDuration = "600";  // simulated s, 6000 ticks: long enough a window for the rogue
-constexpr std::uint32_t kTicks = 6000;
+// The run is open-ended for the test's purpose (a quiet machine steps the thesis at several hundred ticks per
+// second, a busy one at tens): it is stopped with Ctrl-C once the attack is judged and the line has had the
+// scenario's own 60 s of simulated time (kMinTicks) to form.
+constexpr const char* kDuration = "100000";
+constexpr std::uint32_t kMinTicks = 600;
 constexpr int kRounds = 12;  // rounds of hostile commands, one per world status
 
 // A command writer of the rogue, with an event for "matched the world's reader".
@@ -156,13 +160,14 @@ TEST(RoguePublisher, WorldRejectsCountsAndKeepsSteppingWhileTheRealAgentDrives) 
         std::chrono::seconds(60)));
   }
   // The world keeps stepping after the attack, to the end.
-  EXPECT_TRUE(probe.wait_for_tick(attack_end_tick + 20, std::chrono::seconds(60)));
-  const CliResult result = cli.finish(std::chrono::seconds(300));
-  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_TRUE(probe.wait_for_tick(std::max(attack_end_tick + 20, kMinTicks), std::chrono::seconds(300)));
+  cli.signal(SIGINT);
+  const CliResult result = cli.finish(std::chrono::seconds(120));
+  ASSERT_EQ(result.exit_code, 130) << result.output;  // interrupted, as asked
 
   const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
-  EXPECT_TRUE(summary["completed"].get<bool>());
-  EXPECT_EQ(summary["ticks"], kTicks);
+  const std::uint32_t ticks = summary["ticks"].get<std::uint32_t>();
+  EXPECT_GE(ticks, kMinTicks);
   EXPECT_EQ(summary["messages"]["missed_commands"], 0);
   const nlohmann::json& fb0 = robot_entry(summary, "fb0");
   ASSERT_TRUE(fb0.is_object()) << summary.dump(2);
@@ -174,20 +179,23 @@ TEST(RoguePublisher, WorldRejectsCountsAndKeepsSteppingWhileTheRealAgentDrives) 
   EXPECT_GE(why["not_owner"].get<int>(), kRounds) << why;
   // The barrier took exactly one command per tick for fb0, the real agent's: the rogue's well-formed commands
   // for the current tick neither answered it nor counted twice.
-  EXPECT_EQ(fb0["commands_received"], kTicks);
+  // (At the stop the world may hold the answer to readings it had published and not yet stepped: ticks + 1.)
+  EXPECT_GE(fb0["commands_received"].get<std::uint32_t>(), ticks);
+  EXPECT_LE(fb0["commands_received"].get<std::uint32_t>(), ticks + 1);
   EXPECT_EQ(fb0["commands_missed"], 0);
   EXPECT_EQ(fb0["owner_pid"], fb0_agent);
   EXPECT_TRUE(fb0["alive"].get<bool>());
   const nlohmann::json& eb0 = robot_entry(summary, "eb0");
   EXPECT_GE(eb0["commands_rejected_by"]["bad_mode"].get<int>(), kRounds) << eb0;
-  EXPECT_EQ(eb0["commands_received"], kTicks);
+  EXPECT_GE(eb0["commands_received"].get<std::uint32_t>(), ticks);
+  EXPECT_LE(eb0["commands_received"].get<std::uint32_t>(), ticks + 1);
   for (const char* other : {"fb1", "fb2", "fb3", "eb1", "eb2", "eb3"}) {
     EXPECT_EQ(robot_entry(summary, other)["commands_rejected"], 0) << other;
   }
 
   // fb0 was never driven by the rogue: finite poses throughout, and the line still forms.
   const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/poses.csv");
-  ASSERT_EQ(t.ticks.back(), kTicks);
+  ASSERT_EQ(t.ticks.back(), ticks);
   for (const auto& row : t.by_robot.at("fb0")) {
     ASSERT_TRUE(std::isfinite(row.x) && std::isfinite(row.y) && std::isfinite(row.yaw)) << "tick " << row.tick;
   }
