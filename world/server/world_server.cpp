@@ -306,6 +306,8 @@ class Server {
         wait_realtime(stop);
       }
       wait_ms_total_ += seconds_between(wait_start, Clock::now()) * 1e3;
+      // Stopped while waiting: the tick whose readings are out is not stepped, and nobody missed it.
+      if (stop) break;
       if (first_tick) {
         startup_.first_tick_answered = seconds_between(run_start, Clock::now());
         startup_.first_tick_answered_epoch =
@@ -642,6 +644,7 @@ class Server {
         next_resend = Clock::now() + kStartupResendPeriod;
       }
     }
+    if (stop) return;  // the run ends here: the tick is not stepped, so nobody missed it
     // Whoever was waited for and did not answer missed this tick, and is not waited for again until it answers.
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
       CommandSlot& slot = barrier_.slots[i];
@@ -690,6 +693,7 @@ class Server {
       std::this_thread::sleep_until(std::min<Clock::time_point>(
           {due, next_delivery, Clock::now() + std::chrono::milliseconds(100)}));
     }
+    if (stop) return;  // not stepped: nobody missed it
     deliver_due_realtime();
     std::lock_guard<std::mutex> lock(barrier_.mutex);
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
