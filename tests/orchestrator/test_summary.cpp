@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "synthetic_run.hpp"
@@ -15,9 +17,12 @@ class SummaryOfSyntheticRun : public ::testing::Test {
  protected:
   void SetUp() override {
     scenario = scenario::load_scenario(std::string(SWARM_SOURCE_DIR) + "/experiments/thesis.argos");
-    const auto path = std::filesystem::temp_directory_path() / "swarm_test_summary_poses.csv";
+    // One file per process: ctest -j runs this fixture's tests side by side.
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("swarm_test_summary_poses_" + std::to_string(::getpid()) + ".csv");
     testing::write_synthetic_poses(path.string());
     trajectories = read_poses_csv(path.string());
+    std::filesystem::remove(path);
     world_result = {{"mode", "lockstep"}, {"completed", true}, {"ticks", 200}, {"time", 20.0},
                     {"wall_time", 2.0}, {"real_time_factor", 10.0}, {"robot_collisions", 0}};
   }
