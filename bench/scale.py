@@ -26,7 +26,6 @@ import csv
 import json
 import math
 import os
-import resource
 import shutil
 import signal
 import subprocess
@@ -161,6 +160,72 @@ class Sample:
         return how(r[i] for r in rows) if rows else float("nan")
 
 
+CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def process_cpu_s(pid):
+    """User + system CPU seconds of one process (all its threads), or None once it is gone."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            stat = f.read()
+    except OSError:
+        return None
+    fields = stat[stat.rindex(")") + 2:].split()
+    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS
+
+
+def system_counters():
+    """(busy CPU seconds of the whole machine, context switches since boot) from /proc/stat."""
+    busy, switches = 0.0, 0
+    with open("/proc/stat") as f:
+        for line in f:
+            if line.startswith("cpu "):
+                v = [int(x) for x in line.split()[1:]]
+                busy = (sum(v[:8]) - v[3] - v[4]) / CLOCK_TICKS  # all but idle and iowait
+            elif line.startswith("ctxt "):
+                switches = int(line.split()[1])
+    return busy, switches
+
+
+class Counters:
+    """CPU time of the world, the agents and the discovery server, and the machine's busy time and context
+    switches, sampled with their wall-clock time so that they can be read over the ticks alone (the world says
+    when its ticks began and ended), leaving start-up and shutdown out."""
+
+    def __init__(self):
+        self.samples = []  # (epoch s, world cpu s, agents cpu s, server cpu s, busy s, context switches)
+        self.cpu = {}      # pid -> (kind, newest cpu s): a process that exited keeps its last value
+
+    def take(self, swarm_pid):
+        for pid, name in children_of(swarm_pid):
+            kind = "agent" if name.startswith("swarm_agent") else "world" if name.startswith("swarm_world") else \
+                   "server" if name.startswith("fast-discovery") else None
+            if kind:
+                cpu = process_cpu_s(pid)
+                if cpu is not None:
+                    self.cpu[pid] = (kind, cpu)
+        total = {"world": 0.0, "agent": 0.0, "server": 0.0}
+        for kind, cpu in self.cpu.values():
+            total[kind] += cpu
+        busy, switches = system_counters()
+        self.samples.append((time.time(), total["world"], total["agent"], total["server"], busy, switches))
+
+    def between(self, t0, t1):
+        """Each counter's increase from t0 to t1, interpolated between the samples around them."""
+        def at(t):
+            before = [x for x in self.samples if x[0] <= t]
+            after = [x for x in self.samples if x[0] >= t]
+            if not before or not after:
+                return None
+            a, b = before[-1], after[0]
+            w = 0.0 if b[0] == a[0] else (t - a[0]) / (b[0] - a[0])
+            return [a[i] + w * (b[i] - a[i]) for i in range(1, len(a))]
+        v0, v1 = at(t0), at(t1)
+        if v0 is None or v1 is None:
+            return None
+        return [y - x for x, y in zip(v0, v1)]
+
+
 def run_once(bin_dir, n, mode, seconds, discovery, seed, work):
     scenario = os.path.join(work, f"scale_{n}_{mode}.argos")
     with open(scenario, "w") as f:
@@ -171,12 +236,13 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work):
     if discovery == "server":
         argv += ["--discovery", "server"]
     shm_base = shm_used_mb()
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     launched = time.time()
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     sample = Sample()
+    counters = Counters()
     next_sample = time.monotonic() + 2.0
     while proc.poll() is None:
+        counters.take(proc.pid)
         if time.monotonic() >= next_sample:
             sample.take(proc.pid, shm_base)
             next_sample = time.monotonic() + 2.0
@@ -184,8 +250,8 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work):
             proc.wait(timeout=0.25)
         except subprocess.TimeoutExpired:
             pass
+    counters.take(proc.pid)
     output = proc.stdout.read()
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
         print(f"  {n} agents {mode} {discovery}: swarm run exited {proc.returncode}:\n{output[-2000:]}",
               file=sys.stderr)
@@ -196,7 +262,10 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work):
     timing = summary.get("timing", {})
     profile = summary.get("profile_ms_per_tick", {})
     startup = timing.get("startup", {})
-    switches = (after.ru_nvcsw + after.ru_nivcsw) - (before.ru_nvcsw + before.ru_nivcsw)
+    # The ticks after tick 0, bracketed by the world's own clock readings.
+    t0, t1 = startup.get("first_tick_answered_epoch_s", 0), timing.get("run_end_epoch_s", 0)
+    span = counters.between(t0, t1) if t0 and t1 > t0 else None
+    per_tick = [v / max(1, ticks - 1) for v in span] if span else [float("nan")] * 5
     rt = timing.get("round_trip_ms", {})
     tw = timing.get("tick_wall_ms", {})
     missed = summary["messages"]["missed_commands"]
@@ -212,7 +281,11 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work):
         "world_step_ms": round(sum(profile.get(k, 0) for k in ("commands", "physics", "sensing", "media")), 3),
         "publish_ms": round(profile.get("publish", 0), 3),
         "wait_ms": round(profile.get("waiting_for_agents", 0), 3),
-        "ctx_switches_per_tick": round(switches / ticks, 1),
+        "cpu_world_ms": round(per_tick[0] * 1e3, 2),
+        "cpu_agent_us": round(per_tick[1] * 1e6 / n, 1),
+        "cpu_total_ms": round((per_tick[0] + per_tick[1] + per_tick[2]) * 1e3, 2),
+        "busy_pct": round(100.0 * span[3] / (os.cpu_count() * (t1 - t0)), 1) if span else float("nan"),
+        "ctx_switches_per_tick": round(per_tick[4], 1),
         "agent_rss_mb": round(Sample.column(sample.agent, 0, lambda v: sum(v) / max(1, len(sample.agent))), 1),
         "agent_rss_max_mb": round(Sample.column(sample.agent, 0, max), 1),
         "agent_threads": Sample.column(sample.agent, 1, max),
@@ -226,7 +299,8 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work):
 
 COLUMNS = ["agents", "mode", "discovery", "ticks", "wall_s", "rtf", "ticks_per_s", "startup_s", "tick_p50_ms",
            "tick_p99_ms", "rtt_p50_ms", "rtt_p99_ms", "rtt_max_ms", "missed_pct", "world_step_ms", "publish_ms",
-           "wait_ms", "ctx_switches_per_tick", "agent_rss_mb", "agent_rss_max_mb", "agent_threads", "agent_fds",
+           "wait_ms", "cpu_world_ms", "cpu_agent_us", "cpu_total_ms", "busy_pct", "ctx_switches_per_tick",
+           "agent_rss_mb", "agent_rss_max_mb", "agent_threads", "agent_fds",
            "world_rss_mb", "shm_mb"]
 
 

@@ -126,11 +126,11 @@ class Reader : private dds::DataReaderListener {
   int matched() const { return matched_.load(); }
 
  private:
+  // One listener thread per reader calls this, so the sample buffer is reused (no allocation per sample).
   void on_data_available(dds::DataReader* reader) override {
-    Msg msg;
     dds::SampleInfo info;
-    while (reader->take_next_sample(&msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) on_sample_(msg);
+    while (reader->take_next_sample(&sample_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) on_sample_(sample_);
     }
   }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
@@ -143,6 +143,7 @@ class Reader : private dds::DataReaderListener {
   Participant& participant_;
   OnSample on_sample_;
   OnLiveliness on_liveliness_;
+  Msg sample_;
   dds::DataReader* reader_ = nullptr;
   std::atomic<int> matched_{0};
 };

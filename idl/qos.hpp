@@ -7,23 +7,24 @@
 
 namespace swarm::wire {
 
-// How long a command writer may stay silent before the world's reader sees it as not alive. Agents assert
-// liveliness automatically; a killed agent is noticed within this lease.
-constexpr double kCommandLivelinessLeaseSeconds = 1.0;
+// How the per-tick topics (readings, commands) are delivered. BestEffort (the default): volatile, and the world
+// repairs what is lost by writing the readings again to an agent that owes their answer (docs/wire.md). Reliable
+// (SWARM_DELIVERY=reliable): reliable and transient-local, repaired by Fast DDS; kept to measure the difference.
+enum class Delivery { BestEffort, Reliable };
+Delivery delivery_from_environment();
 
-// Heartbeat period of the reliable sensor and command writers: the longest a lost sample waits for its repair.
+// Heartbeat period of the sensor and command writers when they are reliable: the longest a lost sample waits for
+// its repair.
 constexpr double kRepairHeartbeatSeconds = 0.05;
 
-// Sensor readings, world -> agent: reliable, keep-last 1, transient-local. Only the newest tick matters,
-// and transient-local hands that newest sample to an agent that matches late or restarts (a volatile writer
-// would lose tick 0 to a reader that matched after the write).
+// Sensor readings, world -> agent: keep-last 1, best effort (see Delivery). Only the newest tick matters.
 eprosima::fastdds::dds::DataWriterQos sensors_writer_qos();
 eprosima::fastdds::dds::DataReaderQos sensors_reader_qos();
 
 // Samples the world's command reader holds per robot before its listener takes them (see command_reader_qos).
 constexpr int kCommandReaderDepth = 16;
 
-// Commands, agent -> world: reliable, keep-last 1, transient-local, automatic liveliness with a 1 s lease.
+// Commands, agent -> world: keep-last 1, best effort (see Delivery), no liveliness lease (qos.cpp says why).
 // The reader keeps the last kCommandReaderDepth, so that other writers on the topic cannot evict the owner's.
 eprosima::fastdds::dds::DataWriterQos command_writer_qos();
 eprosima::fastdds::dds::DataReaderQos command_reader_qos();

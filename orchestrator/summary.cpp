@@ -202,7 +202,9 @@ nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::
   s["timing"] = {{"round_trip_ms", world_result.value("round_trip_ms", nlohmann::json::object())},
                  {"tick_wall_ms", world_result.value("tick_wall_ms", nlohmann::json::object())},
                  {"startup", world_result.value("startup", nlohmann::json::object())},
-                 {"startup_resends", world_result.value("startup_resends", 0)}};
+                 {"startup_resends", world_result.value("startup_resends", 0)},
+                 {"repair_resends", world_result.value("repair_resends", 0)},
+                 {"run_end_epoch_s", world_result.value("run_end_epoch_s", 0.0)}};
   s["faults"] = {{"injected", nlohmann::json::array()},
                  {"observed", world_result.value("events", nlohmann::json::array())}};
   s["processes"] = processes;

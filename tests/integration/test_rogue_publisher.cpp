@@ -134,7 +134,7 @@ TEST(RoguePublisher, WorldRejectsCountsAndKeepsSteppingWhileTheRealAgentDrives) 
       msg::EyeBotCommand eye;
       eye.robot("eb0");
       eye.tick(now);
-      eye.mode(static_cast<msg::FlightMode>(7));  // no such FlightMode
+      eye.mode(7);  // no such FLIGHT_MODE_*
       eye.z(3.0);
       eb0.write(eye);
     }

@@ -90,6 +90,7 @@ struct Barrier {
   std::condition_variable arrived;
   std::uint32_t tick = 0;          // the tick whose readings are out
   int answered = 0;                // responsive agents that answered `tick`
+  int responsive_floor = 0;        // responsive agents when `tick` went out: none stops being so during a tick
   std::vector<CommandSlot> slots;
   std::vector<bool> answered_tick;
   bool closed = false;             // the run is over: commands and writers coming and going change nothing
@@ -142,10 +143,9 @@ class CommandReader : private dds::DataReaderListener {
 
  private:
   void on_data_available(dds::DataReader* reader) override {
-    Msg msg;
     dds::SampleInfo info;
-    while (reader->take_next_sample(&msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) on_sample_(msg, info.publication_handle);
+    while (reader->take_next_sample(&sample_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) on_sample_(sample_, info.publication_handle);
     }
   }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
@@ -161,6 +161,7 @@ class CommandReader : private dds::DataReaderListener {
   OnSample on_sample_;
   OnLiveliness on_liveliness_;
   OnWriterGone on_writer_gone_;
+  Msg sample_;  // reused: one listener thread per reader
   dds::DataReader* reader_ = nullptr;
   std::atomic<int> matched_{0};
 };
@@ -168,12 +169,12 @@ using FootBotCommandReader = CommandReader<msg::FootBotCommand, msg::FootBotComm
 using EyeBotCommandReader = CommandReader<msg::EyeBotCommand, msg::EyeBotCommandPubSubType>;
 using StatusWriter = wire::Writer<msg::WorldStatus, msg::WorldStatusPubSubType>;
 
-AirframeMode to_airframe_mode(msg::FlightMode mode) {
+AirframeMode to_airframe_mode(std::uint8_t mode) {
   switch (mode) {
-    case msg::GO_TO: return AirframeMode::GoTo;
-    case msg::VELOCITY: return AirframeMode::Velocity;
-    case msg::LAND: return AirframeMode::Land;
-    case msg::HOLD:
+    case msg::FLIGHT_MODE_GO_TO: return AirframeMode::GoTo;
+    case msg::FLIGHT_MODE_VELOCITY: return AirframeMode::Velocity;
+    case msg::FLIGHT_MODE_LAND: return AirframeMode::Land;
+    case msg::FLIGHT_MODE_HOLD:
     default: return AirframeMode::Hold;
   }
 }
@@ -189,13 +190,13 @@ EyeBotCommandIn to_command_in(const msg::EyeBotCommand& command) {
   return in;
 }
 
-msg::FlightState to_wire(AirframeFlightState state) {
+std::uint8_t to_wire(AirframeFlightState state) {
   switch (state) {
-    case AirframeFlightState::TakingOff: return msg::TAKING_OFF;
-    case AirframeFlightState::Flying: return msg::FLYING;
-    case AirframeFlightState::Landing: return msg::LANDING;
+    case AirframeFlightState::TakingOff: return msg::FLIGHT_STATE_TAKING_OFF;
+    case AirframeFlightState::Flying: return msg::FLIGHT_STATE_FLYING;
+    case AirframeFlightState::Landing: return msg::FLIGHT_STATE_LANDING;
     case AirframeFlightState::Landed:
-    default: return msg::LANDED;
+    default: return msg::FLIGHT_STATE_LANDED;
   }
 }
 
@@ -236,6 +237,7 @@ class Server {
     foot_bot_msgs_.resize(n);
     eye_bot_msgs_.resize(n);
     make_network_links();
+    delivered_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const std::string& id = world_.robot(i).id;
       auto on_liveliness = [this, i](int alive) {
@@ -322,7 +324,8 @@ class Server {
       if (world_.tick() % static_cast<std::uint32_t>(scenario_.cosim.log_every) == 0) poses.append(world_);
       leds.append(world_);
       maybe_publish_status(false);
-      tick_wall_.record(seconds_between(publish_start, Clock::now()));
+      last_tick_wall_ = seconds_between(publish_start, Clock::now());
+      tick_wall_.record(last_tick_wall_);
     }
     {
       std::lock_guard<std::mutex> lock(barrier_.mutex);
@@ -331,6 +334,7 @@ class Server {
     poses.flush();
     leds.flush();
     wall_seconds_ = seconds_between(start_, Clock::now());
+    end_epoch_ = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     maybe_publish_status(true);
     write_result(completed);
     spdlog::info("{} at tick {} (simulated {:.1f} s in {:.2f} s wall, x{:.1f})",
@@ -387,6 +391,7 @@ class Server {
       std::lock_guard<std::mutex> lock(barrier_.mutex);
       barrier_.tick = world_.tick();
       barrier_.answered = 0;
+      barrier_.responsive_floor = responsive_count();
       std::fill(barrier_.answered_tick.begin(), barrier_.answered_tick.end(), false);
       for (std::size_t i = 0; i < owners_.size(); ++i) owners_[i] = owner_message(i);
       const auto now = Clock::now();
@@ -468,7 +473,7 @@ class Server {
       refuse_writer(i, writer, agent_pid);
       return reject(Rejection::NotOwner);
     } else if (stale) {
-      // The owner answering its newest tick again is the start-up handshake's repeat (resend_startup_readings),
+      // The owner answering its newest tick again is the start-up handshake's repeat (repair_readings),
       // not a bad command.
       if (tick == slot.last_tick) {
         ++slot.repeated;
@@ -568,7 +573,15 @@ class Server {
       ++barrier_.answered;
       slot.responsive = true;
     }
-    barrier_.arrived.notify_one();
+    notify_if_complete();
+  }
+
+  // Wakes the step loop once every agent it waits for has answered, not on every command: with N agents that
+  // is one wake-up per tick instead of N (Barrier::mutex held). The count of responsive agents only grows
+  // during a tick, so below its value at the tick's start nothing can be complete.
+  void notify_if_complete() {
+    if (barrier_.answered < barrier_.responsive_floor) return;
+    if (barrier_.answered >= responsive_count()) barrier_.arrived.notify_one();
   }
 
   // A command as DDS hands it over (listener thread). In realtime an impaired link takes it first.
@@ -605,8 +618,8 @@ class Server {
     if (!finite(command.x()) || !finite(command.y()) || !finite(command.z()) || !finite(command.vx()) ||
         !finite(command.vy()) || !finite(command.yaw())) {
       content = Rejection::NonFinite;
-    } else if (static_cast<std::uint32_t>(command.mode()) > static_cast<std::uint32_t>(msg::LAND)) {
-      content = Rejection::BadMode;  // an enum on the wire is any 32-bit value
+    } else if (command.mode() > msg::FLIGHT_MODE_LAND) {
+      content = Rejection::BadMode;  // an octet on the wire is any of 256 values
     }
     CommandSlot* slot = admit(i, writer, command.robot().to_string(), command.tick(), command.agent_pid(), content);
     if (slot == nullptr) return;
@@ -626,22 +639,26 @@ class Server {
     // Tick 0's answers also carry each agent's discovery of the world's command reader (matching is
     // asymmetric: the world may see an agent before that agent's writer sees the world), so tick 0 gets the
     // start-up timeout rather than the per-tick deadline.
-    const double allowed = barrier_.tick == 0 ? options_.startup_timeout : scenario_.cosim.tick_deadline;
+    const bool first_tick = barrier_.tick == 0;
+    const double allowed = first_tick ? options_.startup_timeout : scenario_.cosim.tick_deadline;
+    const auto started = Clock::now();
     const Clock::time_point deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(allowed));
-    auto next_resend = Clock::now() + kStartupResendPeriod;
+        started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(allowed));
+    Clock::duration repair_after = first_tick ? Clock::duration(kStartupResendPeriod) : first_repair_delay();
+    auto next_repair = started + repair_after;
     std::unique_lock<std::mutex> lock(barrier_.mutex);
     while (!stop && barrier_.answered < responsive_count()) {
       // The stop flag is set from a signal handler, which cannot notify; wake up now and then to see it.
       const Clock::time_point wake = std::min<Clock::time_point>(
-          {deadline, Clock::now() + std::chrono::milliseconds(100), next_resend});
+          {deadline, Clock::now() + std::chrono::milliseconds(100), next_repair});
       barrier_.arrived.wait_until(lock, wake);
       if (Clock::now() >= deadline) break;
-      if (barrier_.tick == 0 && Clock::now() >= next_resend) {
+      if (Clock::now() >= next_repair && barrier_.answered < responsive_count()) {
         lock.unlock();
-        resend_startup_readings();
+        repair_readings(first_tick);
         lock.lock();
-        next_resend = Clock::now() + kStartupResendPeriod;
+        repair_after = std::min<Clock::duration>(2 * repair_after, kStartupResendPeriod);
+        next_repair = Clock::now() + repair_after;
       }
     }
     if (stop) return;  // the run ends here: the tick is not stepped, so nobody missed it
@@ -659,13 +676,22 @@ class Server {
     }
   }
 
-  // The start-up handshake (shared/notes/fast-dds-at-scale.md, pitfalls 8 and 9): an agent whose command writer
-  // matched the world's reader after it wrote its tick-0 answer may have that answer sit unseen in its
-  // data-sharing pool until its next write, which would only come with tick 1. So tick 0's readings are written
-  // again to every agent that has not answered, every kStartupResendPeriod; the agent answers a repeated tick by
-  // writing its answer again (robot_agent/node/agent_node.cpp), and that write is seen. Step loop, no lock held.
+  // Repair (docs/wire.md): readings and commands are best effort, and each carries its tick, so the world knows
+  // exactly who has not answered the tick it waits for. Whatever was lost (a reading, a command, or a sample a
+  // data-sharing reader that matched after the write never saw: shared/notes/fast-dds-at-scale.md, pitfalls 8
+  // and 9), the readings are written again to every agent that owes an answer; an agent that already answered
+  // writes the same answer again (robot_agent/node/agent_node.cpp), and that write is seen. The first repair
+  // waits twice the previous tick's wall time (at least kMinRepairDelay), so that agents that are merely slow on a
+  // loaded host are not written to twice; later ones back off, doubling up to kStartupResendPeriod, which tick 0
+  // uses from the start. Step loop, no lock held.
   static constexpr std::chrono::milliseconds kStartupResendPeriod{250};
-  void resend_startup_readings() {
+  static constexpr std::chrono::milliseconds kMinRepairDelay{20};
+  Clock::duration first_repair_delay() const {
+    const auto previous = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(last_tick_wall_));
+    return std::clamp<Clock::duration>(2 * previous, kMinRepairDelay, kStartupResendPeriod);
+  }
+
+  void repair_readings(bool first_tick) {
     std::vector<std::size_t> owing;
     {
       std::lock_guard<std::mutex> lock(barrier_.mutex);
@@ -674,13 +700,16 @@ class Server {
       }
     }
     for (std::size_t i : owing) {
-      if (sensor_links_[i].impaired()) continue;  // what an impaired link delivers is its business
-      if (world_.robot(i).kind == RobotKind::FootBot) {
+      if (sensor_links_[i].impaired()) {
+        // The link delivered readings this tick (a robot whose readings it dropped or holds owes nothing: the
+        // barrier was released for it), and DDS lost them or their answer: write the same delivered sample again.
+        if (delivered_[i]) std::visit([this, i](const auto& m) { write_readings(i, m); }, *delivered_[i]);
+      } else if (world_.robot(i).kind == RobotKind::FootBot) {
         write_readings(i, foot_bot_msgs_[i]);
       } else {
         write_readings(i, eye_bot_msgs_[i]);
       }
-      ++startup_resends_;
+      ++(first_tick ? startup_resends_ : repair_resends_);
     }
   }
 
@@ -855,6 +884,7 @@ class Server {
           write_readings(i, m);
         },
         sample);
+    if (options_.mode == TimeMode::Lockstep) delivered_[i] = sample;  // what a repair writes again
   }
 
   void deliver_due_readings(std::size_t i, double now) {
@@ -869,7 +899,7 @@ class Server {
     if (barrier_.answered_tick[i]) return;
     barrier_.answered_tick[i] = true;
     if (barrier_.slots[i].responsive) ++barrier_.answered;
-    barrier_.arrived.notify_one();
+    notify_if_complete();
   }
 
   // Lockstep, listener thread, Barrier::mutex held, the command admitted: an impaired link takes it. The agent
@@ -1102,6 +1132,10 @@ class Server {
                                      {"waiting_for_agents", wait_ms_total_ / n}};
     result["tick_wall_ms"] = latency_json(tick_wall_);
     result["startup_resends"] = startup_resends_;
+    result["repair_resends"] = repair_resends_;
+    // Unix time the step loop ended: with first_tick_answered_epoch_s it brackets the ticks after tick 0, for a
+    // harness that measures CPU time and context switches over the ticks alone.
+    result["run_end_epoch_s"] = end_epoch_;
     // Start-up, wall seconds from the world's run start (its participant exists, the scenario is loaded):
     // every agent matched both ways, then tick 0 answered by all. The epoch time lets a harness that knows when
     // it launched `swarm run` compute the whole start-up.
@@ -1161,7 +1195,11 @@ class Server {
   double wall_seconds_ = 0;
   double wait_ms_total_ = 0;
   LatencyHistogram tick_wall_;  // publish to status, per tick (main thread only)
-  std::uint64_t startup_resends_ = 0;  // tick-0 readings written again (resend_startup_readings)
+  std::uint64_t startup_resends_ = 0;  // tick-0 readings written again (repair_readings)
+  std::uint64_t repair_resends_ = 0;   // readings of later ticks written again (repair_readings)
+  std::vector<std::optional<SensorsSample>> delivered_;  // lockstep: the newest readings an impaired link delivered
+  double last_tick_wall_ = 0;          // s, the previous tick's wall time, publish to status
+  double end_epoch_ = 0;               // Unix time the step loop ended
   struct {
     double all_matched = 0, first_tick_answered = 0, first_tick_answered_epoch = 0;
   } startup_;
