@@ -1,5 +1,7 @@
 #include "world/physics/ground_physics.hpp"
 
+#include <box2d/b2_timer.h>
+
 #include <cmath>
 #include <cstring>
 
@@ -167,3 +169,15 @@ void GroundPhysics::step(double dt, int substeps) {
 }
 
 }  // namespace swarm::world
+
+// ---- Box2D's profile timers, switched off ---------------------------------------------------------------------
+// Box2D 2.4 times every stage of b2World::Step for its b2Profile (which this project never reads) with b2Timer,
+// and b2Island::Solve runs seven timer reads per island; with no contacts every foot-bot is its own island, so at
+// 10,000 robots and 10 sub-steps a tick makes 700,000 gettimeofday calls, about a fifth of the tick on this VM
+// (bench/RESULTS.md). The installed libbox2d cannot be built without them, but it calls b2Timer through its PLT,
+// so these definitions, linked into every program that steps GroundPhysics, take their place: the timers read
+// nothing and report 0 ms. They change no result (b2Timer feeds only b2Profile; the world's state hash is the
+// same), and World::profile() keeps its own clock. Box2D v3 has no such timers.
+b2Timer::b2Timer() {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
