@@ -27,6 +27,7 @@ set_target_properties(swarm_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(swarm_wire STATIC
   qos.cpp
   participant.cpp
+  fastdds_thread_id.cpp
   shm_cleanup.cpp)
 target_include_directories(swarm_wire PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_wire PUBLIC swarm_msgs fastrtps fastcdr spdlog::spdlog PRIVATE swarm_warnings)

@@ -1,5 +1,7 @@
 #include "idl/participant.hpp"
 
+#include "idl/fastdds_thread_id.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -20,6 +22,7 @@ bool udp_only_from_environment() {
 
 Participant::Participant(const ParticipantOptions& options)
     : udp_only_(options.udp_only || udp_only_from_environment()) {
+  cache_fastdds_thread_ids();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   factory->get_default_participant_qos(qos);  // honours an XML profile given by FASTRTPS_DEFAULT_PROFILES_FILE
@@ -94,3 +97,4 @@ void Participant::delete_reader(dds::DataReader* reader) {
 }
 
 }  // namespace swarm::wire
+

@@ -21,6 +21,32 @@ namespace {
 namespace msg = swarm_msgs::msg;
 using Clock = std::chrono::steady_clock;
 
+// The newest readings sample, handed from the DDS listener thread to the control loop.
+template <class Sample>
+class Mailbox {
+ public:
+  void put(const Sample& sample) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      latest_ = sample;
+    }
+    ready_.notify_one();
+  }
+  // Waits up to `timeout` for a sample; the control loop also needs to wake to see a stop request.
+  std::optional<Sample> take(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait_for(lock, timeout, [this] { return latest_.has_value(); });
+    std::optional<Sample> out;
+    out.swap(latest_);
+    return out;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::optional<Sample> latest_;
+};
+
 std::vector<RabReading> to_readings(const std::vector<msg::RabPacket>& packets) {
   std::vector<RabReading> out(packets.size());
   for (std::size_t i = 0; i < packets.size(); ++i) {
@@ -162,81 +188,73 @@ OwnerWatch::Participant guid_prefix(const wire::Participant& participant) {
   return out;
 }
 
-// The control loop, the same for both kinds: readings in, step the controller, answer with the tick.
-// The controller steps in the DDS thread that delivers the readings (Fast DDS' data-sharing listener), so a tick
-// costs the agent one wake-up; handing each sample to a thread of its own cost a second wake-up and a copy,
-// about a sixth of an agent's CPU per tick at 100 agents (bench/RESULTS.md). Fast DDS releases its shared
-// notification lock before it delivers (DataSharingListener::run), so a long callback holds no lock another
-// process waits for. The main thread only watches for a stop and for the world going quiet.
+// The control loop, the same for both kinds: wait for readings, step the controller, answer with the tick.
+// It runs in its own thread, not in the DDS listener, and the listener only copies. Stepping inside the listener
+// saves a wake-up per tick (measured: about 15 % more lockstep ticks/s at 100 agents), but with agents that did,
+// the test that SIGKILLs an owner agent (DuplicateAgent.ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver)
+// failed twice: once in CI, the world aborting on a Fast DDS interprocess lock timeout right after the kill, and
+// once in a full local test run (the replacement never took the robot; the logs were not kept). It has not
+// failed with this design. Fast DDS releases its notification lock before it delivers, so the mechanism is not
+// understood; until it is, the short callback stays.
 template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandType, class Controller>
 int control_loop(const AgentOptions& options, Controller& controller, const std::atomic<bool>& stop) {
   wire::Participant participant(wire::ParticipantOptions{options.domain, "swarm_agent_" + options.robot_id});
+  Mailbox<SensorsMsg> mailbox;
   wire::Writer<CommandMsg, CommandType> commands(participant, wire::command_topic(options.robot_id),
                                                  wire::command_writer_qos());
+  wire::Reader<SensorsMsg, SensorsType> sensors(participant, wire::sensors_topic(options.robot_id),
+                                                wire::sensors_reader_qos(),
+                                                [&mailbox](const SensorsMsg& sample) { mailbox.put(sample); });
+  spdlog::info("{}: controller '{}' ready", options.robot_id, options.controller);
   OwnerWatch owner(guid_prefix(participant));
 
-  // Guarded by `mutex`: the listener thread steps, the main thread reads the times.
-  std::mutex mutex;
-  std::condition_variable done;
   std::optional<std::uint32_t> last_tick;
   double last_time = -1;
   auto last_reading = Clock::now();
   bool world_lost = false;
   std::uint64_t answered = 0;
   std::optional<CommandMsg> last_command;  // the answer to last_tick
-  std::optional<int> exit_code;            // set when the agent must stop (it lost the robot)
-
-  auto on_readings = [&](const SensorsMsg& sample) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (exit_code) return;
+  while (!stop) {
+    std::optional<SensorsMsg> sample = mailbox.take(std::chrono::milliseconds(100));
+    if (!sample) {
+      if (last_tick && !world_lost &&
+          std::chrono::duration<double>(Clock::now() - last_reading).count() > options.world_timeout) {
+        world_lost = true;
+        spdlog::warn("{}: no readings for {:.1f} s; waiting for the world to come back", options.robot_id,
+                     options.world_timeout);
+      }
+      continue;
+    }
     last_reading = Clock::now();
     if (world_lost) {
       world_lost = false;
-      spdlog::info("{}: readings again at tick {}", options.robot_id, sample.tick());
+      spdlog::info("{}: readings again at tick {}", options.robot_id, sample->tick());
     }
     const bool was_contested = owner.contested();
-    if (const auto winner = owner.lost_to(sample.owner())) {
+    if (const auto winner = owner.lost_to(sample->owner())) {
       spdlog::error("another agent owns {} (pid {}); exiting", options.robot_id, *winner);
-      exit_code = kExitAnotherAgentOwnsRobot;
-      done.notify_one();
-      return;
+      return kExitAnotherAgentOwnsRobot;
     }
     if (owner.contested() && !was_contested) {
       spdlog::info("{}: the world takes commands from agent pid {}; answering until it is seen alive",
-                   options.robot_id, sample.owner().pid());
+                   options.robot_id, sample->owner().pid());
     }
-    if (last_tick && sample.tick() == *last_tick) {
-      // The world wrote this tick again: it has not seen the answer (the repair of world_server.cpp). Write the
-      // same answer again; a repeated answer changes nothing at the world.
+    if (last_tick && sample->tick() == *last_tick) {
+      // The world wrote this tick again: it has not seen the answer (the repair of world_server.cpp).
+      // Write the same answer again; a repeated answer changes nothing at the world.
       if (last_command) commands.write(*last_command);
-      return;
+      continue;
     }
-    if (last_tick && sample.time() < last_time) {
-      spdlog::info("{}: the world restarted (tick {} after {})", options.robot_id, sample.tick(), *last_tick);
+    if (last_tick && sample->time() < last_time) {
+      spdlog::info("{}: the world restarted (tick {} after {})", options.robot_id, sample->tick(), *last_tick);
     }
-    last_tick = sample.tick();
-    last_time = sample.time();
-    const auto actions = controller.step(to_readings(sample));
-    last_command = to_command(options.robot_id, sample.tick(), actions);
+    last_tick = sample->tick();
+    last_time = sample->time();
+    const auto actions = controller.step(to_readings(*sample));
+    last_command = to_command(options.robot_id, sample->tick(), actions);
     commands.write(*last_command);
     ++answered;
-  };
-  wire::Reader<SensorsMsg, SensorsType> sensors(participant, wire::sensors_topic(options.robot_id),
-                                                wire::sensors_reader_qos(), on_readings);
-  spdlog::info("{}: controller '{}' ready", options.robot_id, options.controller);
-
-  std::unique_lock<std::mutex> lock(mutex);
-  while (!stop && !exit_code) {
-    // The stop flag is set from a signal handler, which cannot notify: look at it ten times a second.
-    done.wait_for(lock, std::chrono::milliseconds(100));
-    if (last_tick && !world_lost &&
-        std::chrono::duration<double>(Clock::now() - last_reading).count() > options.world_timeout) {
-      world_lost = true;
-      spdlog::warn("{}: no readings for {:.1f} s; waiting for the world to come back", options.robot_id,
-                   options.world_timeout);
-    }
   }
-  if (exit_code) return *exit_code;
   spdlog::info("{}: stopping after {} commands", options.robot_id, answered);
   return 0;
 }
