@@ -5,7 +5,9 @@ For each number of agents N it writes a thesis-like scenario (N/2 foot-bots form
 eye-bots on a circle; 10 ticks per simulated second), runs `swarm run` on it and measures:
 
   lockstep   simulated seconds per wall second, per-tick breakdown (world step stages, publish, waiting for
-             agents), tick wall time p50/p99, command round trip p50/p99/max, context switches per tick
+             agents), tick wall time p50/p99, command round trip p50/p99/max; over the ticks alone (start-up and
+             shutdown left out): CPU time per tick of the world, of an agent and in total, how busy the machine
+             was, and its context switches per tick (/proc/stat: the whole machine, so run it on an idle one)
   realtime   at the scenario's 10 Hz: the share of commands that missed their tick, round trip p50/p99/max
   start-up   `swarm run` launched -> tick 0 answered by every agent (simple discovery, or a Fast DDS discovery
              server with --discovery server)
@@ -226,26 +228,25 @@ class Counters:
         return [y - x for x, y in zip(v0, v1)]
 
 
-def run_once(bin_dir, n, mode, seconds, discovery, seed, work):
+def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=900):
     scenario = os.path.join(work, f"scale_{n}_{mode}.argos")
     with open(scenario, "w") as f:
         f.write(scenario_xml(n, seconds, mode, seed))
     out = os.path.join(work, f"out_{n}_{mode}_{discovery}")
     shutil.rmtree(out, ignore_errors=True)
-    argv = [os.path.join(bin_dir, "swarm"), "run", scenario, "--out", out, "--quiet", "--startup-timeout", "900"]
-    if discovery == "server":
-        argv += ["--discovery", "server"]
+    argv = [os.path.join(bin_dir, "swarm"), "run", scenario, "--out", out, "--quiet", "--startup-timeout",
+            str(startup_timeout), "--discovery", discovery]
     shm_base = shm_used_mb()
     launched = time.time()
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     sample = Sample()
     counters = Counters()
-    next_sample = time.monotonic() + 2.0
+    next_sample = time.monotonic() + 1.0  # a run of 8 agents may be over in 2 s
     while proc.poll() is None:
         counters.take(proc.pid)
         if time.monotonic() >= next_sample:
             sample.take(proc.pid, shm_base)
-            next_sample = time.monotonic() + 2.0
+            next_sample = time.monotonic() + 1.0
         try:
             proc.wait(timeout=0.25)
         except subprocess.TimeoutExpired:
@@ -341,7 +342,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--agents", default="8,32,100,200,400", help="comma-separated agent counts")
     parser.add_argument("--modes", default="lockstep,realtime", help="lockstep, realtime or both")
-    parser.add_argument("--discovery", default="simple,server", help="simple, server or both")
+    parser.add_argument("--discovery", default="server", help="simple, server or both, for the full runs")
+    parser.add_argument("--startup-agents", default="8,100",
+                        help="agent counts whose start-up is also measured with simple discovery (short lockstep runs, "
+                             "3 minutes at most each; 400 does not start within them, bench/RESULTS.md); empty for "
+                             "none")
     parser.add_argument("--lockstep-ticks", type=int, default=300, help="ticks per lockstep run")
     parser.add_argument("--realtime-seconds", type=float, default=20.0, help="simulated s per realtime run")
     parser.add_argument("--seed", type=int, default=1)
@@ -358,6 +363,7 @@ def main():
                f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print(f"machine: {machine}")
     rows = []
+    failed = []
     work = tempfile.mkdtemp(prefix="swarm_scale_")
     try:
         for discovery in args.discovery.split(","):
@@ -371,6 +377,19 @@ def main():
                         print(f"  {n:4d} agents  {mode:8s}  {discovery:6s} discovery: x{row['rtf']:.2f} real time, "
                               f"start-up {row['startup_s']} s, missed {row['missed_pct']} %, "
                               f"agent {row['agent_rss_mb']} MB ({time.monotonic() - t0:.0f} s)", flush=True)
+        # Start-up with simple discovery, against the discovery server rows above: short lockstep runs.
+        for n in (int(v) for v in args.startup_agents.split(",") if v):
+            if "simple" in args.discovery.split(","):
+                continue  # measured in full above
+            t0 = time.monotonic()
+            row = run_once(bin_dir, n, "lockstep", 5.0, "simple", args.seed, work, startup_timeout=180)
+            if row:
+                rows.append(row)
+                print(f"  {n:4d} agents  lockstep  simple discovery (start-up): start-up {row['startup_s']} s "
+                      f"({time.monotonic() - t0:.0f} s)", flush=True)
+            else:
+                print(f"  {n:4d} agents  lockstep  simple discovery: did not start within 180 s", flush=True)
+                failed.append({"agents": n, "discovery": "simple", "what": "not every agent connected within 180 s"})
     finally:
         shutil.rmtree(work, ignore_errors=True)
     if not rows:
@@ -382,7 +401,7 @@ def main():
         writer.writeheader()
         writer.writerows(rows)
     with open(os.path.join(args.out, "scale.json"), "w") as f:
-        json.dump({"machine": machine, "command": " ".join(sys.argv), "rows": rows}, f, indent=2)
+        json.dump({"machine": machine, "command": " ".join(sys.argv), "rows": rows, "failed": failed}, f, indent=2)
     plot(rows, os.path.join(args.out, "scale_rtf.png"))
 
 
