@@ -473,7 +473,7 @@ class Server {
       refuse_writer(i, writer, agent_pid);
       return reject(Rejection::NotOwner);
     } else if (stale) {
-      // The owner answering its newest tick again is the start-up handshake's repeat (repair_readings),
+      // The owner answering its newest tick again is the repair's repeat (repair_readings),
       // not a bad command.
       if (tick == slot.last_tick) {
         ++slot.repeated;
