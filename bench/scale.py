@@ -145,8 +145,8 @@ class Sample:
         self.world = []
         self.shm_mb = 0.0
 
-    def take(self, swarm_pid, shm_base):
-        for pid, name in children_of(swarm_pid):
+    def take(self, children, shm_base):
+        for pid, name in children:
             facts = process_facts(pid)
             if not facts:
                 continue
@@ -198,8 +198,8 @@ class Counters:
         self.samples = []  # (epoch s, world cpu s, agents cpu s, server cpu s, busy s, context switches)
         self.cpu = {}      # pid -> (kind, newest cpu s): a process that exited keeps its last value
 
-    def take(self, swarm_pid):
-        for pid, name in children_of(swarm_pid):
+    def take(self, children):
+        for pid, name in children:
             kind = "agent" if name.startswith("swarm_agent") else "world" if name.startswith("swarm_world") else \
                    "server" if name.startswith("fast-discovery") else None
             if kind:
@@ -243,15 +243,16 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
     counters = Counters()
     next_sample = time.monotonic() + 1.0  # a run of 8 agents may be over in 2 s
     while proc.poll() is None:
-        counters.take(proc.pid)
+        children = children_of(proc.pid)  # one walk of /proc serves both samplers
+        counters.take(children)
         if time.monotonic() >= next_sample:
-            sample.take(proc.pid, shm_base)
+            sample.take(children, shm_base)
             next_sample = time.monotonic() + 1.0
         try:
             proc.wait(timeout=0.25)
         except subprocess.TimeoutExpired:
             pass
-    counters.take(proc.pid)
+    counters.take(children_of(proc.pid))
     output = proc.stdout.read()
     if proc.returncode != 0:
         print(f"  {n} agents {mode} {discovery}: swarm run exited {proc.returncode}:\n{output[-2000:]}",

@@ -97,4 +97,3 @@ void Participant::delete_reader(dds::DataReader* reader) {
 }
 
 }  // namespace swarm::wire
-

@@ -46,6 +46,11 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+// Unix time, s: for harnesses that relate the world's moments to their own clock readings.
+double epoch_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 bool finite(double v) { return std::isfinite(v); }
 
 // Why a command was not taken, counted per robot (world_result.json robots[].commands_rejected_by).
@@ -312,8 +317,7 @@ class Server {
       if (stop) break;
       if (first_tick) {
         startup_.first_tick_answered = seconds_between(run_start, Clock::now());
-        startup_.first_tick_answered_epoch =
-            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+        startup_.first_tick_answered_epoch = epoch_seconds();
       }
       apply_commands();
       update_liveness();
@@ -334,7 +338,7 @@ class Server {
     poses.flush();
     leds.flush();
     wall_seconds_ = seconds_between(start_, Clock::now());
-    end_epoch_ = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    end_epoch_ = epoch_seconds();
     maybe_publish_status(true);
     write_result(completed);
     spdlog::info("{} at tick {} (simulated {:.1f} s in {:.2f} s wall, x{:.1f})",
