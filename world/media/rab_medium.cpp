@@ -86,8 +86,8 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
       const RabDevice& d = devices[j];
       if (!d.emitting || !(d.range > 0)) continue;
       // Filled in index order, so each cell's list is sorted by sender index.
-      cell_emitters_[static_cast<std::size_t>(fill[cell_of(d.position)]++)] = {d.position, d.range,
-                                                                                static_cast<std::int32_t>(j)};
+      cell_emitters_[static_cast<std::size_t>(fill[cell_of(d.position)]++)] = {
+          d.position, d.range, static_cast<std::int32_t>(j), d.owner, d.payload};
     }
     // Receivers in the order of their cells (index order within a cell), so that receivers handled one after
     // the other look at the same neighbourhood and find its devices and bodies in cache. Only the order of
@@ -113,19 +113,27 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
       body(0, count);
     }
   };
+  const bool draws = params_.packet_drop_prob > 0 || params_.noise_std_dev > 0;
 
   // Pass 1, geometry: for each receiver, the emitters that reach it unoccluded, in sender order, into its
-  // inbox with their true range. No random draws, so the receivers can go in any order and on any thread.
-  std::atomic<std::uint64_t> in_range{0}, occluded{0};
+  // inbox with their true range, bearings and payload. No random draws, so the receivers can go in any order
+  // and on any thread. Without draws the nearest-first bound is applied here as well, and the inbox is final.
+  std::atomic<std::uint64_t> in_range{0}, occluded{0}, truncated{0};
   run([&](std::size_t begin, std::size_t end) {
+    // An emitter that reaches the receiver, pointing at the grid's copy of it (or at the device itself when
+    // there is no grid), so that finishing its packet reads memory already in cache.
     struct Candidate {
       std::int32_t sender;
       double range;
+      const Eigen::Vector3d* position;
+      std::int32_t owner;
+      const RabBytes* payload;
     };
     std::vector<Candidate> candidates;
+    std::vector<Ranged> scratch;
     SegmentFan fan;
     std::size_t region_cell = std::numeric_limits<std::size_t>::max();
-    std::uint64_t part_in_range = 0, part_occluded = 0;
+    std::uint64_t part_in_range = 0, part_occluded = 0, part_truncated = 0;
     for (std::size_t k = begin; k < end; ++k) {
       const auto i = static_cast<std::size_t>(receiver_order_[k]);
       const RabDevice& receiver = devices[i];
@@ -139,7 +147,8 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
         fan.gather_region(obstacles, cell_lo - around, cell_lo + Eigen::Vector2d::Constant(cell) + around);
       }
       candidates.clear();
-      auto consider = [&](std::int32_t j, const Eigen::Vector3d& position, double emitter_range) {
+      auto consider = [&](std::int32_t j, const Eigen::Vector3d& position, double emitter_range,
+                          std::int32_t owner, const RabBytes& payload) {
         if (static_cast<std::size_t>(j) == i) return;
         const double range_squared = (position - receiver.position).squaredNorm();
         // Far beyond the range (by more than any rounding): out, without the square root. Otherwise the
@@ -147,7 +156,7 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
         if (range_squared > emitter_range * emitter_range * (1 + 1e-9)) return;
         const double range = std::sqrt(range_squared);  // = .norm()
         if (range > emitter_range) return;  // ARGoS: the emitter's range decides
-        candidates.push_back({j, range});
+        candidates.push_back({j, range, &position, owner, &payload});
       };
       if (grid) {
         const long cx = static_cast<long>(std::floor((receiver.position.x() - lo.x()) / cell));
@@ -157,7 +166,7 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
             const std::size_t c = static_cast<std::size_t>(y * width + x);
             for (std::int32_t e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
               const EmitterEntry& emitter = cell_emitters_[static_cast<std::size_t>(e)];
-              consider(emitter.device, emitter.position, emitter.range);
+              consider(emitter.device, emitter.position, emitter.range, emitter.owner, emitter.payload);
             }
           }
         }
@@ -167,9 +176,8 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
                   [](const Candidate& a, const Candidate& b) { return a.sender < b.sender; });
       } else {
         for (std::size_t j = 0; j < count; ++j) {
-          if (devices[j].emitting && devices[j].range > 0) {
-            consider(static_cast<std::int32_t>(j), devices[j].position, devices[j].range);
-          }
+          const RabDevice& d = devices[j];
+          if (d.emitting && d.range > 0) consider(static_cast<std::int32_t>(j), d.position, d.range, d.owner, d.payload);
         }
       }
       if (params_.check_occlusions && !candidates.empty()) {
@@ -181,55 +189,19 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
         fan.gather(obstacles, receiver.position, receiver.owner, reach * (1 + 1e-9));
       }
       std::vector<RabPacketOut>& packets = inbox[i];
+      const double cos_yaw = std::cos(receiver.yaw), sin_yaw = std::sin(receiver.yaw);
       for (const Candidate& candidate : candidates) {
         ++part_in_range;
-        const RabDevice& emitter = devices[static_cast<std::size_t>(candidate.sender)];
+        const Eigen::Vector3d& position = *candidate.position;
         // = obstacles.segment_blocked(emitter.position, receiver.position, emitter.owner, receiver.owner)
-        if (params_.check_occlusions && fan.blocked(emitter.position, emitter.owner)) {
+        if (params_.check_occlusions && fan.blocked(position, candidate.owner)) {
           ++part_occluded;
           continue;
         }
-        RabPacketOut packet;
+        const Eigen::Vector3d offset = position - receiver.position;
+        RabPacketOut& packet = packets.emplace_back();
         packet.sender = candidate.sender;
         packet.range = candidate.range;
-        packets.push_back(packet);
-      }
-    }
-    in_range += part_in_range;
-    occluded += part_occluded;
-  });
-  stats_.in_range += in_range;
-  stats_.occluded += occluded;
-
-  // Pass 2, packets: drops, bearings, noise and the nearest-first bound, receiver by receiver. The random
-  // draws come from one stream in receiver-index then sender order, so when there are draws this pass runs
-  // in that order on this thread; without draws every receiver is independent again.
-  std::atomic<std::uint64_t> dropped{0}, delivered{0}, truncated{0};
-  auto finish = [&](std::size_t begin, std::size_t end) {
-    struct Received {
-      RabPacketOut packet;
-      double true_range;
-    };
-    std::vector<double> true_ranges;  // of the packets kept so far, for the nearest-first bound
-    std::vector<Received> received;   // scratch of the bound
-    std::uint64_t part_dropped = 0, part_delivered = 0, part_truncated = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const RabDevice& receiver = devices[i];
-      std::vector<RabPacketOut>& packets = inbox[i];
-      if (packets.empty()) continue;
-      true_ranges.clear();
-      const double cos_yaw = std::cos(receiver.yaw), sin_yaw = std::sin(receiver.yaw);
-      // Completed in place: packets[kept] is written after packets[k >= kept] was read.
-      std::size_t kept = 0;
-      for (std::size_t k = 0; k < packets.size(); ++k) {
-        if (params_.packet_drop_prob > 0 && portable_uniform(rng_) < params_.packet_drop_prob) {
-          ++part_dropped;
-          continue;
-        }
-        RabPacketOut packet = packets[k];  // sender and true range, from pass 1
-        const RabDevice& emitter = devices[static_cast<std::size_t>(packet.sender)];
-        const Eigen::Vector3d offset = emitter.position - receiver.position;
-        const double range = packet.range;
         // Rotate the offset into the receiver frame (by -yaw): bearing counter-clockwise from its heading.
         const double local_x = cos_yaw * offset.x() + sin_yaw * offset.y();
         const double local_y = -sin_yaw * offset.x() + cos_yaw * offset.y();
@@ -238,7 +210,36 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
         // foot-bots) that is dz itself, without the hypot and the atan2.
         packet.vertical_bearing =
             offset.z() == 0 ? offset.z() : std::atan2(offset.z(), std::hypot(offset.x(), offset.y()));
-        packet.payload = emitter.payload;
+        packet.payload = *candidate.payload;
+      }
+      if (!draws) part_truncated += keep_nearest(packets, nullptr, scratch);
+    }
+    in_range += part_in_range;
+    occluded += part_occluded;
+    truncated += part_truncated;
+  });
+  stats_.in_range += in_range;
+  stats_.occluded += occluded;
+
+  // Pass 2, only with random draws: drops and noise, receiver by receiver, then the nearest-first bound. The
+  // draws come from one stream in receiver-index then sender order, so this pass runs in that order on this
+  // thread.
+  std::uint64_t dropped = 0, delivered = 0;
+  if (draws) {
+    std::vector<Ranged> scratch;
+    std::vector<double> true_ranges;  // of the packets kept so far, for the nearest-first bound
+    for (std::size_t i = 0; i < count; ++i) {
+      std::vector<RabPacketOut>& packets = inbox[i];
+      true_ranges.clear();
+      // Completed in place: packets[kept] is written after packets[k >= kept] was read.
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < packets.size(); ++k) {
+        if (params_.packet_drop_prob > 0 && portable_uniform(rng_) < params_.packet_drop_prob) {
+          ++dropped;
+          continue;
+        }
+        RabPacketOut packet = packets[k];  // true range and bearings, from pass 1
+        const double range = packet.range;
         if (params_.noise_std_dev > 0) {
           const double bearing_std_dev = params_.noise_std_dev / std::max(range, kMinBearingNoiseRange);
           packet.range = std::max(0.0, range + params_.noise_std_dev * portable_normal(rng_));
@@ -250,35 +251,34 @@ void RabMedium::deliver(const std::vector<RabDevice>& devices, const ObstacleSet
         true_ranges.push_back(range);
       }
       packets.resize(kept);
-
-      if (packets.size() > params_.max_packets_per_receiver) {
-        // Keep the nearest (true range; ties by sender index), then restore the sender order.
-        received.clear();
-        for (std::size_t k = 0; k < packets.size(); ++k) received.push_back({packets[k], true_ranges[k]});
-        std::stable_sort(received.begin(), received.end(),
-                         [](const Received& a, const Received& b) { return a.true_range < b.true_range; });
-        part_truncated += received.size() - params_.max_packets_per_receiver;
-        received.resize(params_.max_packets_per_receiver);
-        std::sort(received.begin(), received.end(),
-                  [](const Received& a, const Received& b) { return a.packet.sender < b.packet.sender; });
-        packets.clear();
-        for (const Received& r : received) packets.push_back(r.packet);
-      }
-      part_delivered += packets.size();
+      truncated += keep_nearest(packets, true_ranges.data(), scratch);
     }
-    dropped += part_dropped;
-    delivered += part_delivered;
-    truncated += part_truncated;
-  };
-  const bool draws = params_.packet_drop_prob > 0 || params_.noise_std_dev > 0;
-  if (draws) {
-    finish(0, count);
-  } else {
-    run(finish);
   }
+  for (const auto& packets : inbox) delivered += packets.size();
   stats_.dropped += dropped;
   stats_.delivered += delivered;
   stats_.truncated += truncated;
+}
+
+std::uint64_t RabMedium::keep_nearest(std::vector<RabPacketOut>& packets, const double* true_ranges,
+                                      std::vector<Ranged>& scratch) const {
+  const std::size_t bound = params_.max_packets_per_receiver;
+  if (packets.size() <= bound) return 0;
+  // Keep the nearest (true range, packets[k].range when true_ranges is null; ties by sender index), then
+  // restore the sender order.
+  scratch.clear();
+  for (std::size_t k = 0; k < packets.size(); ++k) {
+    scratch.push_back({packets[k], true_ranges ? true_ranges[k] : packets[k].range});
+  }
+  std::stable_sort(scratch.begin(), scratch.end(),
+                   [](const Ranged& a, const Ranged& b) { return a.true_range < b.true_range; });
+  const std::uint64_t truncated = scratch.size() - bound;
+  scratch.resize(bound);
+  std::sort(scratch.begin(), scratch.end(),
+            [](const Ranged& a, const Ranged& b) { return a.packet.sender < b.packet.sender; });
+  packets.clear();
+  for (const Ranged& r : scratch) packets.push_back(r.packet);
+  return truncated;
 }
 
 }  // namespace swarm::world

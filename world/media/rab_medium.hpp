@@ -4,11 +4,12 @@
 // with Gaussian noise on the range and a packet-drop probability. A uniform grid keyed by range keeps a tick
 // O(N k) rather than O(N^2). Deterministic for a given seed and input order, with or without threads.
 //
-// A tick is two passes. Geometry (who reaches whom unoccluded) draws no random numbers, so it goes receiver by
-// receiver in grid-cell order (neighbours one after the other, in cache), on several threads if given, with
+// A tick is one or two passes. Geometry (who reaches whom unoccluded, at which range and bearings, with which
+// payload) draws no random numbers, so it goes receiver by receiver in grid-cell order (neighbours one after
+// the other, in cache), on several threads if given, reading each emitter from the grid's own copy of it, with
 // the occlusion tests of one receiver's lines of sight batched by a SegmentFan (world/sensors/obstacles.hpp).
-// Packets (drops, bearings, noise, the nearest-first bound) then go in receiver-index and sender order, as the
-// random stream requires; without noise and drops that pass is parallel too.
+// Without noise and drops that is all (the nearest-first bound is applied there too). With them, a second pass
+// draws drops and noise in receiver-index and sender order, as the one random stream requires, then bounds.
 #include <Eigen/Core>
 
 #include <array>
@@ -86,7 +87,18 @@ class RabMedium {
     Eigen::Vector3d position;
     double range;
     std::int32_t device;
+    std::int32_t owner;
+    RabBytes payload;
   };
+  // A packet with the true range it is ranked by for max_packets_per_receiver.
+  struct Ranged {
+    RabPacketOut packet;
+    double true_range;
+  };
+  // Keeps the max_packets_per_receiver nearest packets, in sender order; returns how many it dropped.
+  std::uint64_t keep_nearest(std::vector<RabPacketOut>& packets, const double* true_ranges,
+                             std::vector<Ranged>& scratch) const;
+
   std::vector<std::int32_t> cell_start_;
   std::vector<EmitterEntry> cell_emitters_;
   std::vector<std::int32_t> receiver_order_;           // receivers grouped by grid cell, reused

@@ -59,6 +59,8 @@ GroundPhysics::GroundPhysics(const GroundPhysicsParams& params, const FootBotDri
                              const std::vector<scenario::CylinderDef>& cylinders)
     : params_(params), drive_(drive), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
   world_->SetContactListener(&contacts_);
+  world_->SetAutoClearForces(false);
+  world_->SetContinuousPhysics(false);
   // Top view, no gravity: the floor carries the robots, rolling friction lives in the wheel model.
   for (const auto& box : boxes) {
     b2BodyDef def;

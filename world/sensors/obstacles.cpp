@@ -468,9 +468,11 @@ void SegmentFan::gather_region(const ObstacleSet& set, const Eigen::Vector2d& lo
   }
 }
 
-void SegmentFan::file(std::int32_t circle, double dx, double dy, double radius, double distance_squared) {
+void SegmentFan::file(std::int32_t circle, std::int32_t owner, double dx, double dy, double radius,
+                      double distance_squared) {
   const double distance = std::sqrt(distance_squared);
-  const Near near{dx, dy, radius, distance - radius, circle};
+  const double nearest = distance - radius;
+  const Near near{dx, dy, radius, nearest > 0 ? nearest * nearest : -1.0, circle, owner};
   // Seen from the hub the circle spans the angles within asin(radius / distance) <= pi/2 radius / distance
   // of its centre's; in pseudo-angle at most as much. Too wide (or covering the hub): it is tested against
   // every segment.
@@ -538,7 +540,7 @@ void SegmentFan::gather(const ObstacleSet& set, const Eigen::Vector3d& hub, std:
       const auto k = static_cast<std::size_t>(kept_[n]);
       if (ignore_hub >= 0 && region_owner_[k] == ignore_hub) continue;
       const double dx = region_x_[k] - center.x(), dy = region_y_[k] - center.y();
-      file(region_circle_[k], dx, dy, region_radius_[k] + margin, dx * dx + dy * dy);
+      file(region_circle_[k], region_owner_[k], dx, dy, region_radius_[k] + margin, dx * dx + dy * dy);
     }
   } else if (set.grid_width_ > 0 && set.grid_height_ > 0) {
     // A circle a segment inside the square touches covers the touching point, so it is indexed in one of
@@ -556,8 +558,9 @@ void SegmentFan::gather(const ObstacleSet& set, const Eigen::Vector3d& hub, std:
           const double dx = entry.x - center.x(), dy = entry.y - center.y();
           const double distance_squared = dx * dx + dy * dy;
           if (distance_squared > (reach + radius) * (reach + radius)) continue;
-          if (ignore_hub >= 0 && set.circles_[static_cast<std::size_t>(entry.circle)].owner == ignore_hub) continue;
-          file(entry.circle, dx, dy, radius, distance_squared);
+          const std::int32_t owner = set.circles_[static_cast<std::size_t>(entry.circle)].owner;
+          if (ignore_hub >= 0 && owner == ignore_hub) continue;
+          file(entry.circle, owner, dx, dy, radius, distance_squared);
         }
       }
     }
@@ -580,14 +583,13 @@ bool SegmentFan::blocked(const Eigen::Vector3d& a, std::int32_t ignore_a) const 
   // centre is within `radius` of the segment's line (|cross| / length < radius); both with the margin in
   // radius. The rest gets the exact test of segment_blocked, with the segment the same way round (a to the
   // hub).
-  const double length = std::sqrt(length_squared);
   auto hits = [&](const Near& near) {
-    if (near.nearest >= length) return false;
+    // nearest >= length, squared (both sides >= 0; a circle covering the hub has -1 and is never skipped).
+    if (near.nearest_squared >= length_squared) return false;
     const double cross = near.dx * u.y() - near.dy * u.x();
     if (cross * cross >= near.radius * near.radius * length_squared) return false;
-    const CircleShape& c = set_->circles_[static_cast<std::size_t>(near.circle)];
-    if (c.owner >= 0 && (c.owner == ignore_a || c.owner == ignore_hub)) return false;
-    return segment_hits_circle(a, hub_, c);
+    if (near.owner >= 0 && (near.owner == ignore_a || near.owner == ignore_hub)) return false;
+    return segment_hits_circle(a, hub_, set_->circles_[static_cast<std::size_t>(near.circle)]);
   };
   for (const Near& near : everywhere_) {
     if (hits(near)) return true;

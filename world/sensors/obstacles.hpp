@@ -153,10 +153,12 @@ class SegmentFan {
   double reach_ = -1;  // < 0: nothing gathered, every query goes to the set
   // A gathered circle, with what blocked() needs to rule it out for a segment before the exact test.
   struct Near {
-    double dx, dy;     // centre - hub
-    double radius;     // |radius| + margin
-    double nearest;    // distance - radius: no shorter segment touches it
+    double dx, dy;            // centre - hub
+    double radius;            // |radius| + margin
+    double nearest_squared;   // (distance - radius)^2: no segment whose squared length is at most this
+                              // touches it; -1 for a circle that covers the hub
     std::int32_t circle;
+    std::int32_t owner;       // the circle's, so that an ignored one is skipped without looking it up
   };
   static constexpr int kSectorCapacity = 24;  // circles per sector; the rest of a crowded sector goes to everywhere_
   std::vector<std::int32_t> boxes_;  // the boxes whose bounds come within reach of the hub
@@ -173,7 +175,7 @@ class SegmentFan {
   std::vector<std::int32_t> kept_;  // scratch of gather(): region circles within reach
 
   // Files one circle (centre - hub = (dx, dy), widened radius, at distance^2 within reach) by direction.
-  void file(std::int32_t circle, double dx, double dy, double radius, double distance_squared);
+  void file(std::int32_t circle, std::int32_t owner, double dx, double dy, double radius, double distance_squared);
 };
 
 }  // namespace swarm::world
