@@ -59,6 +59,12 @@ GroundPhysics::GroundPhysics(const GroundPhysicsParams& params, const FootBotDri
                              const std::vector<scenario::CylinderDef>& cylinders)
     : params_(params), drive_(drive), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
   world_->SetContactListener(&contacts_);
+  // No forces are ever applied (the wheels set velocities), so there is nothing to clear after a step. And no
+  // continuous collision: Box2D 2.4 sweeps only dynamic bodies against static ones (and bullets), for bodies
+  // fast enough to pass through a wall within a sub-step; a foot-bot moves at most 0.32 m/s x 10 ms = 3.2 mm
+  // per sub-step of the default 10, against its 85 mm radius, so the contact solver alone always stops it.
+  // Together they were a tenth of the physics stage at 10,000 robots (bench/RESULTS.md); the state hash of
+  // the benchmark is unchanged.
   world_->SetAutoClearForces(false);
   world_->SetContinuousPhysics(false);
   // Top view, no gravity: the floor carries the robots, rolling friction lives in the wheel model.
