@@ -8,7 +8,8 @@ eye-bots on a circle; 10 ticks per simulated second), runs `swarm run` on it and
              agents), tick wall time p50/p99, command round trip p50/p99/max; over the ticks alone (start-up and
              shutdown left out): CPU time per tick of the world, of an agent and in total, how busy the machine
              was, and its context switches per tick (/proc/stat: the whole machine, so run it on an idle one)
-  realtime   at the scenario's 10 Hz: the share of commands that missed their tick, round trip p50/p99/max
+  realtime   at the scenario's 10 Hz: the share of commands that missed their tick, round trip p50/p99/max, with
+             the readings spread over half the tick (--reading-spread; 0 wakes every agent at the tick's start)
   start-up   `swarm run` launched -> tick 0 answered by every agent (simple discovery, or a Fast DDS discovery
              server with --discovery server)
   memory     resident memory, threads and file descriptors per agent and of the world, /dev/shm in use
@@ -33,6 +34,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -51,7 +53,7 @@ def build(build_dir):
     return os.path.join(build_dir, "bin")
 
 
-def scenario_xml(n, seconds, mode, seed):
+def scenario_xml(n, seconds, mode, seed, reading_spread=0.0):
     """The thesis' controllers at size n: ceil(n/2) foot-bots in a line, floor(n/2) eye-bots on a circle."""
     foot = (n + 1) // 2
     eye = n - foot
@@ -92,7 +94,8 @@ def scenario_xml(n, seconds, mode, seed):
   </arena>
   <physics_engines><dynamics2d id="dyn2d" iterations="10"/><pointmass3d id="pm3d"/></physics_engines>
   <media><range_and_bearing id="rab" check_occlusions="true" noise_std_dev="0" packet_drop_prob="0"/></media>
-  <cosimulation><time mode="{mode}" tick_deadline="5.0" liveliness_timeout="5.0"/><output log_every="10"/>
+  <cosimulation><time mode="{mode}" tick_deadline="5.0" liveliness_timeout="5.0" reading_spread="{reading_spread}"/>
+  <output log_every="10"/>
   </cosimulation>
 </argos-configuration>
 """
@@ -177,16 +180,18 @@ def process_cpu_s(pid):
 
 
 def system_counters():
-    """(busy CPU seconds of the whole machine, context switches since boot) from /proc/stat."""
-    busy, switches = 0.0, 0
+    """(busy CPU seconds of the whole machine, context switches since boot, CPU seconds stolen by the
+    hypervisor) from /proc/stat."""
+    busy, switches, steal = 0.0, 0, 0.0
     with open("/proc/stat") as f:
         for line in f:
             if line.startswith("cpu "):
                 v = [int(x) for x in line.split()[1:]]
-                busy = (sum(v[:8]) - v[3] - v[4]) / CLOCK_TICKS  # all but idle and iowait
+                busy = (sum(v[:7]) - v[3] - v[4]) / CLOCK_TICKS  # all but idle, iowait and steal
+                steal = v[7] / CLOCK_TICKS  # a virtual CPU waiting for a physical one: the host's other guests
             elif line.startswith("ctxt "):
                 switches = int(line.split()[1])
-    return busy, switches
+    return busy, switches, steal
 
 
 class Counters:
@@ -195,7 +200,7 @@ class Counters:
     when its ticks began and ended), leaving start-up and shutdown out."""
 
     def __init__(self):
-        self.samples = []  # (epoch s, world cpu s, agents cpu s, server cpu s, busy s, context switches)
+        self.samples = []  # (epoch s, world cpu s, agents cpu s, server cpu s, busy s, context switches, steal s)
         self.cpu = {}      # pid -> (kind, newest cpu s): a process that exited keeps its last value
 
     def take(self, children):
@@ -209,8 +214,8 @@ class Counters:
         total = {"world": 0.0, "agent": 0.0, "server": 0.0}
         for kind, cpu in self.cpu.values():
             total[kind] += cpu
-        busy, switches = system_counters()
-        self.samples.append((time.time(), total["world"], total["agent"], total["server"], busy, switches))
+        busy, switches, steal = system_counters()
+        self.samples.append((time.time(), total["world"], total["agent"], total["server"], busy, switches, steal))
 
     def between(self, t0, t1):
         """Each counter's increase from t0 to t1, interpolated between the samples around them."""
@@ -228,10 +233,10 @@ class Counters:
         return [y - x for x, y in zip(v0, v1)]
 
 
-def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=900):
+def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=900, spread=0.0):
     scenario = os.path.join(work, f"scale_{n}_{mode}.argos")
     with open(scenario, "w") as f:
-        f.write(scenario_xml(n, seconds, mode, seed))
+        f.write(scenario_xml(n, seconds, mode, seed, spread if mode == "realtime" else 0.0))
     out = os.path.join(work, f"out_{n}_{mode}_{discovery}")
     shutil.rmtree(out, ignore_errors=True)
     argv = [os.path.join(bin_dir, "swarm"), "run", scenario, "--out", out, "--quiet", "--startup-timeout",
@@ -241,19 +246,26 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     sample = Sample()
     counters = Counters()
-    next_sample = time.monotonic() + 1.0  # a run of 8 agents may be over in 2 s
-    while proc.poll() is None:
-        children = children_of(proc.pid)  # one walk of /proc serves both samplers
-        counters.take(children)
-        if time.monotonic() >= next_sample:
-            sample.take(children, shm_base)
-            next_sample = time.monotonic() + 1.0
-        try:
-            proc.wait(timeout=0.25)
-        except subprocess.TimeoutExpired:
-            pass
+
+    def sampler():
+        # A walk of /proc costs ~10 ms of CPU at 200 agents, 4 times a second; at nice 19 (this thread only, so
+        # the next run's processes are not affected) it gives way to any agent woken meanwhile instead of
+        # lengthening its round trip, and still runs in the machine's idle time.
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), 19)
+        next_sample = time.monotonic() + 1.0  # a run of 8 agents may be over in 2 s
+        while proc.poll() is None:
+            children = children_of(proc.pid)  # one walk of /proc serves both samplers
+            counters.take(children)
+            if time.monotonic() >= next_sample:
+                sample.take(children, shm_base)
+                next_sample = time.monotonic() + 1.0
+            time.sleep(0.25)
+
+    thread = threading.Thread(target=sampler, daemon=True)
+    thread.start()
+    output = proc.communicate()[0]
+    thread.join()
     counters.take(children_of(proc.pid))
-    output = proc.stdout.read()
     if proc.returncode != 0:
         print(f"  {n} agents {mode} {discovery}: swarm run exited {proc.returncode}:\n{output[-2000:]}",
               file=sys.stderr)
@@ -267,12 +279,13 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
     # The ticks after tick 0, bracketed by the world's own clock readings.
     t0, t1 = startup.get("first_tick_answered_epoch_s", 0), timing.get("run_end_epoch_s", 0)
     span = counters.between(t0, t1) if t0 and t1 > t0 else None
-    per_tick = [v / max(1, ticks - 1) for v in span] if span else [float("nan")] * 5
+    per_tick = [v / max(1, ticks - 1) for v in span] if span else [float("nan")] * 6
     rt = timing.get("round_trip_ms", {})
     tw = timing.get("tick_wall_ms", {})
     missed = summary["messages"]["missed_commands"]
     row = {
-        "agents": n, "mode": mode, "discovery": discovery, "ticks": summary["ticks"],
+        "agents": n, "mode": mode, "discovery": discovery,
+        "reading_spread": timing.get("reading_spread", 0.0), "ticks": summary["ticks"],
         "wall_s": round(summary["wall_time"], 3), "rtf": round(summary["real_time_factor"], 3),
         "ticks_per_s": round(summary["ticks"] / summary["wall_time"], 1) if summary["wall_time"] > 0 else 0,
         "startup_s": round(startup.get("first_tick_answered_epoch_s", launched) - launched, 2),
@@ -288,6 +301,9 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
         "cpu_total_ms": round((per_tick[0] + per_tick[1] + per_tick[2]) * 1e3, 2),
         "busy_pct": round(100.0 * span[3] / (os.cpu_count() * (t1 - t0)), 1) if span else float("nan"),
         "ctx_switches_per_tick": round(per_tick[4], 1),
+        # Of the machine's CPU time over the ticks, the share the hypervisor gave to other guests: a run with a
+        # few % of it is not comparable with a quiet one.
+        "steal_pct": round(100.0 * span[5] / (os.cpu_count() * (t1 - t0)), 1) if span else float("nan"),
         "agent_rss_mb": round(Sample.column(sample.agent, 0, lambda v: sum(v) / max(1, len(sample.agent))), 1),
         "agent_rss_max_mb": round(Sample.column(sample.agent, 0, max), 1),
         "agent_threads": Sample.column(sample.agent, 1, max),
@@ -299,9 +315,9 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
     return row
 
 
-COLUMNS = ["agents", "mode", "discovery", "ticks", "wall_s", "rtf", "ticks_per_s", "startup_s", "tick_p50_ms",
+COLUMNS = ["agents", "mode", "discovery", "reading_spread", "ticks", "wall_s", "rtf", "ticks_per_s", "startup_s", "tick_p50_ms",
            "tick_p99_ms", "rtt_p50_ms", "rtt_p99_ms", "rtt_max_ms", "missed_pct", "world_step_ms", "publish_ms",
-           "wait_ms", "cpu_world_ms", "cpu_agent_us", "cpu_total_ms", "busy_pct", "ctx_switches_per_tick",
+           "wait_ms", "cpu_world_ms", "cpu_agent_us", "cpu_total_ms", "busy_pct", "steal_pct", "ctx_switches_per_tick",
            "agent_rss_mb", "agent_rss_max_mb", "agent_threads", "agent_fds",
            "world_rss_mb", "shm_mb"]
 
@@ -350,6 +366,9 @@ def main():
                              "none")
     parser.add_argument("--lockstep-ticks", type=int, default=300, help="ticks per lockstep run")
     parser.add_argument("--realtime-seconds", type=float, default=20.0, help="simulated s per realtime run")
+    parser.add_argument("--reading-spread", default="0.5",
+                        help="comma-separated shares of the tick the world spreads the readings over in the realtime "
+                             "runs (<time reading_spread>; 0 = every agent woken at the tick's start), one run each")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "results"), help="results directory")
     parser.add_argument("--bin-dir", help="use these binaries as they are (no Release build; for trying the harness)")
@@ -369,15 +388,19 @@ def main():
     try:
         for discovery in args.discovery.split(","):
             for mode in args.modes.split(","):
+                spreads = [float(v) for v in args.reading_spread.split(",")] if mode == "realtime" else [0.0]
                 for n in (int(v) for v in args.agents.split(",")):
-                    seconds = args.lockstep_ticks / 10.0 if mode == "lockstep" else args.realtime_seconds
-                    t0 = time.monotonic()
-                    row = run_once(bin_dir, n, mode, seconds, discovery, args.seed, work)
-                    if row:
-                        rows.append(row)
-                        print(f"  {n:4d} agents  {mode:8s}  {discovery:6s} discovery: x{row['rtf']:.2f} real time, "
-                              f"start-up {row['startup_s']} s, missed {row['missed_pct']} %, "
-                              f"agent {row['agent_rss_mb']} MB ({time.monotonic() - t0:.0f} s)", flush=True)
+                    for spread in spreads:
+                        seconds = args.lockstep_ticks / 10.0 if mode == "lockstep" else args.realtime_seconds
+                        t0 = time.monotonic()
+                        row = run_once(bin_dir, n, mode, seconds, discovery, args.seed, work, spread=spread)
+                        if row:
+                            rows.append(row)
+                            label = f"{mode}" + (f" spread {spread:g}" if mode == "realtime" else "")
+                            print(f"  {n:4d} agents  {label:19s}  {discovery:6s} discovery: x{row['rtf']:.2f} real "
+                                  f"time, start-up {row['startup_s']} s, missed {row['missed_pct']} %, round trip "
+                                  f"p99 {row['rtt_p99_ms']} ms, agent {row['agent_rss_mb']} MB "
+                                  f"({time.monotonic() - t0:.0f} s)", flush=True)
         # Start-up with simple discovery, against the discovery server rows above: short lockstep runs.
         for n in (int(v) for v in args.startup_agents.split(",") if v):
             if "simple" in args.discovery.split(","):

@@ -10,6 +10,7 @@
 
 #include <sys/utsname.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -45,6 +46,17 @@ double process_cpu_ms() {
   return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
 
+// CPU time the hypervisor gave to other guests while this machine's virtual CPUs wanted to run, summed over
+// them (/proc/stat, "steal"), ms; 0 where the kernel does not count it. A run with much of it measured the
+// host's load as well as the code.
+double machine_steal_ms() {
+  std::ifstream stat("/proc/stat");
+  std::string cpu;
+  unsigned long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0, steal = 0;
+  if (!(stat >> cpu >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal) || cpu != "cpu") return 0;
+  return static_cast<double>(steal) * 1000.0 / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
 struct Options {
   std::vector<std::string> scenarios;
   int ticks = 100;           // measured ticks per scenario (fewer if max_seconds runs out first)
@@ -70,6 +82,7 @@ struct Row {
   double max_step_ms = 0;
   double step_cpu_ms = 0;    // mean process CPU ms of step() per tick
   double driver_ms = 0;      // mean ms of the diffusion driver per tick (not part of the world)
+  double steal_fraction = 0; // of the machine's CPU time over the measured ticks, stolen by the hypervisor
   double rab_packets_per_robot = 0;  // delivered per robot per tick, measured ticks
   double rab_occluded_fraction = 0;  // occluded / in range, measured ticks
   std::uint64_t robot_collisions = 0;
@@ -162,6 +175,7 @@ Row run_scenario(const std::string& path, int threads, const Options& options) {
   const swarm::world::RabStats rab_before = world.rab_stats();
   const std::uint64_t collisions_before = world.robot_collisions();
   double driver_ms = 0;
+  const double steal_start = machine_steal_ms();
   start = Clock::now();
   while (row.ticks < options.ticks && (row.ticks == 0 || seconds_since(start) < options.max_seconds)) {
     const auto driver_start = Clock::now();
@@ -175,6 +189,8 @@ Row run_scenario(const std::string& path, int threads, const Options& options) {
     ++row.ticks;
   }
   row.wall_s = seconds_since(start);
+  row.steal_fraction = (machine_steal_ms() - steal_start) /
+                       (row.wall_s * 1000.0 * std::max(1u, std::thread::hardware_concurrency()));
   const double n = row.ticks;
   row.mean.commands /= n;
   row.mean.physics /= n;
@@ -200,17 +216,18 @@ std::string hex(std::uint64_t value) {
 }
 
 void print_header() {
-  std::printf("%-22s %6s %3s %6s %9s %7s %9s | %8s %8s %8s %8s | %8s %7s %6s %6s %16s\n", "scenario", "robots", "thr",
-              "ticks", "ticks/s", "RTF", "step ms", "commands", "physics", "sensing", "media", "cpu ms", "driver",
-              "rab/rb", "occl", "state hash");
+  std::printf("%-22s %6s %3s %6s %9s %7s %9s | %8s %8s %8s %8s | %8s %7s %6s %6s %6s %16s\n", "scenario", "robots",
+              "thr", "ticks", "ticks/s", "RTF", "step ms", "commands", "physics", "sensing", "media", "cpu ms",
+              "driver", "rab/rb", "occl", "steal", "state hash");
 }
 
 void print_row(const Row& r) {
-  std::printf("%-22s %6zu %3d %6d %9.1f %7.2f %9.2f | %8.3f %8.2f %8.2f %8.2f | %8.2f %7.2f %6.1f %5.1f%% %016llx\n",
-              r.scenario.c_str(), r.robots, r.threads, r.ticks, r.world_ticks_per_s(), r.real_time_factor(),
-              r.mean.step, r.mean.commands, r.mean.physics, r.mean.sensing, r.mean.media, r.step_cpu_ms, r.driver_ms,
-              r.rab_packets_per_robot, 100 * r.rab_occluded_fraction,
-              static_cast<unsigned long long>(r.state_hash));
+  std::printf(
+      "%-22s %6zu %3d %6d %9.1f %7.2f %9.2f | %8.3f %8.2f %8.2f %8.2f | %8.2f %7.2f %6.1f %5.1f%% %5.1f%% %016llx\n",
+      r.scenario.c_str(), r.robots, r.threads, r.ticks, r.world_ticks_per_s(), r.real_time_factor(), r.mean.step,
+      r.mean.commands, r.mean.physics, r.mean.sensing, r.mean.media, r.step_cpu_ms, r.driver_ms,
+      r.rab_packets_per_robot, 100 * r.rab_occluded_fraction, 100 * r.steal_fraction,
+      static_cast<unsigned long long>(r.state_hash));
   std::fflush(stdout);
 }
 
@@ -219,7 +236,8 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
   if (!out) throw std::runtime_error("cannot write " + path);
   out << "scenario,robots,threads,build_type,ticks_per_second,physics_iterations,warmup_ticks,ticks,ticks_per_s,"
          "real_time_factor,step_ms,commands_ms,physics_ms,sensing_ms,media_ms,max_step_ms,step_cpu_ms,driver_ms,"
-         "rab_packets_per_robot,rab_occluded_fraction,robot_collisions,state_hash,load_s,construct_s\n";
+         "rab_packets_per_robot,rab_occluded_fraction,robot_collisions,state_hash,load_s,construct_s,"
+         "steal_fraction\n";
   for (const Row& r : rows) {
     out << r.scenario << ',' << r.robots << ',' << r.threads << ',' << SWARM_BUILD_TYPE << ',' << r.ticks_per_second
         << ',' << r.physics_iterations << ',' << r.warmup << ',' << r.ticks << ',' << r.world_ticks_per_s() << ','
@@ -227,7 +245,7 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
         << r.mean.sensing << ',' << r.mean.media << ',' << r.max_step_ms << ',' << r.step_cpu_ms << ','
         << r.driver_ms << ','
         << r.rab_packets_per_robot << ',' << r.rab_occluded_fraction << ',' << r.robot_collisions << ','
-        << hex(r.state_hash) << ',' << r.load_s << ',' << r.construct_s << '\n';
+        << hex(r.state_hash) << ',' << r.load_s << ',' << r.construct_s << ',' << r.steal_fraction << '\n';
   }
 }
 
@@ -276,7 +294,8 @@ void write_json(const std::string& path, const std::vector<Row>& rows) {
                     {"robot_collisions", r.robot_collisions},
                     {"state_hash", hex(r.state_hash)},
                     {"load_s", r.load_s},
-                    {"construct_s", r.construct_s}});
+                    {"construct_s", r.construct_s},
+                    {"steal_fraction", r.steal_fraction}});
   }
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);
@@ -331,6 +350,7 @@ int main(int argc, char** argv) {
   std::printf("ticks/s and RTF count the world's step() only (commands + physics + sensing + media, wall clock, "
               "means over the measured ticks); cpu ms is the process CPU time of a step (above the step ms with "
               "threads, below it when the machine was busy); driver is the in-process footbot_diffusion "
-              "controller, outside the world.\n");
+              "controller, outside the world; steal is the share of the machine's CPU time the hypervisor gave "
+              "to other guests during the measured ticks (a noisy host also slows a run without it).\n");
   return 0;
 }

@@ -201,6 +201,8 @@ nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::
   s["profile_ms_per_tick"] = world_result.value("profile_ms_per_tick", nlohmann::json::object());
   s["timing"] = {{"round_trip_ms", world_result.value("round_trip_ms", nlohmann::json::object())},
                  {"tick_wall_ms", world_result.value("tick_wall_ms", nlohmann::json::object())},
+                 {"reading_spread", world_result.value("reading_spread", 0.0)},
+                 {"reading_offset_ms", world_result.value("reading_offset_ms", nlohmann::json::object())},
                  {"startup", world_result.value("startup", nlohmann::json::object())},
                  {"startup_resends", world_result.value("startup_resends", 0)},
                  {"repair_resends", world_result.value("repair_resends", 0)},

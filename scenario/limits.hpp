@@ -29,6 +29,7 @@ inline const IntRange kIterations{1, 100};
 inline const RealRange kUnitInterval{0, 1};
 inline const RealRange kTimeout{0, 60, true, false};
 inline const IntRange kLogEvery{1, 100000};
+inline const RealRange kReadingSpread{0, 0.9};
 inline const RealRange kCameraRange{0, 10, true, false};
 
 inline constexpr const char* kRobotKinds[] = {"foot-bot", "eye-bot"};

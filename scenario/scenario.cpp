@@ -140,6 +140,7 @@ using detail::kMaxRobots;
 using detail::kMaxTrials;
 using detail::kQuantity;
 using detail::kRabRange;
+using detail::kReadingSpread;
 using detail::kSeed;
 using detail::kSensors;
 using detail::kThreads;
@@ -792,7 +793,8 @@ class Loader {
     }
   }
 
-  // <cosimulation><time mode=".." tick_deadline=".." liveliness_timeout=".."/><output log_every=".."/>
+  // <cosimulation><time mode=".." tick_deadline=".." liveliness_timeout=".." reading_spread=".."/>
+  //               <output log_every=".."/>
   void read_cosimulation(const XMLElement& cosim) {
     reader_.allow_attributes(cosim, {});
     reader_.allow_children(cosim, {"time", "output", "faults", "network"});
@@ -800,7 +802,7 @@ class Loader {
     if (const XMLElement* network = reader_.optional_child(cosim, "network")) network_ = network;
     CosimDef& def = scenario_.cosim;
     if (const XMLElement* time = reader_.optional_child(cosim, "time")) {
-      reader_.allow_attributes(*time, {"mode", "tick_deadline", "liveliness_timeout"});
+      reader_.allow_attributes(*time, {"mode", "tick_deadline", "liveliness_timeout", "reading_spread"});
       reader_.allow_no_children(*time);
       if (const char* mode = time->Attribute("mode")) {
         const auto parsed = time_mode_from_string(mode);
@@ -809,6 +811,7 @@ class Loader {
       }
       def.tick_deadline = reader_.real(*time, "tick_deadline", kTimeout, def.tick_deadline);
       def.liveliness_timeout = reader_.real(*time, "liveliness_timeout", kTimeout, def.liveliness_timeout);
+      def.reading_spread = reader_.real(*time, "reading_spread", kReadingSpread, def.reading_spread);
     }
     if (const XMLElement* output = reader_.optional_child(cosim, "output")) {
       reader_.allow_attributes(*output, {"log_every"});

@@ -171,6 +171,10 @@ struct CosimDef {
   double tick_deadline = 1.0;        // s, (0, 60]: how long a lockstep tick waits for a command
   double liveliness_timeout = 1.0;   // s, (0, 60]: silence after which an agent is marked dead
   int log_every = 1;                 // ticks between rows of poses.csv, [1, 100000]
+  // Realtime only, [0, 0.9]: the share of the tick period over which the world spreads the robots' readings,
+  // robot i of n leaving i/n of the way into it, so that the agents' control loops run out of phase as real
+  // robots' do instead of all waking at the tick's start. 0: every reading leaves at the start of the tick.
+  double reading_spread = 0.0;
 };
 
 // One scheduled fault (<cosimulation><faults>): at simulated `time`, the orchestrator does `action` to the

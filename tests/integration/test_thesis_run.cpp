@@ -76,6 +76,39 @@ TEST(ThesisRun, FootBotsFormALineAndEyeBotsOrbitOnACircle) {
   EXPECT_EQ(summary["messages"]["missed_commands"], 0);
 }
 
+// Realtime with <time reading_spread="0.5">: robot i of 8 gets its readings i/8 of the way through half of
+// what is left of the tick after the step, so the agents run one after the other instead of all at once, and
+// the swarm still forms. Without the attribute every reading leaves at the tick's start.
+TEST(ThesisRun, RealtimeReadingsSpreadOverTheTickAndTheSwarmStillForms) {
+  const std::string out = fresh_dir("spread");
+  std::string text = read_file(source("experiments/thesis.argos"));
+  const std::string anchor = R"(<time mode="lockstep")";
+  const auto at = text.find(anchor);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, anchor.size(), R"(<time mode="realtime" reading_spread="0.5")");
+  const std::string scenario = out + "/thesis_spread.argos";
+  std::ofstream(scenario) << text;
+  const CliResult result = run_swarm({"run", scenario, "--out", out, "--duration", "30", "--domain",
+                                      std::to_string(test_domain(6)), "--quiet"},
+                                     out + "/swarm.log");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_EQ(summary["mode"], "realtime");
+  const auto& timing = summary["timing"];
+  EXPECT_EQ(timing["reading_spread"].get<double>(), 0.5);
+  // 8 readings a tick, the last 7/8 x 0.5 x (100 ms - the step) in: at least 30 ms, and never past the half.
+  const auto& offset = timing["reading_offset_ms"];
+  EXPECT_EQ(offset["count"].get<int>(), 300 * 8);
+  EXPECT_GT(offset["max"].get<double>(), 30.0);
+  EXPECT_LT(offset["p50"].get<double>(), 50.0);
+  EXPECT_GT(offset["p50"].get<double>(), 10.0);
+  // The formation (realtime: a command or two may be late on a loaded machine, so the bands are the issue's).
+  EXPECT_LT(summary["formation"]["sdl"]["rms_distance_to_line"].get<double>(), 0.05);
+  EXPECT_LT(summary["formation"]["sdl"]["max_spacing_error"].get<double>(), 0.10);
+  EXPECT_LT(summary["formation"]["ebc"]["radius_spread"].get<double>(), 0.05);
+  EXPECT_LT(summary["formation"]["ebc"]["max_angular_gap_error_deg"].get<double>(), 10.0);
+}
+
 TEST(ThesisRun, LockstepRerunsAreByteIdenticalAndTheSeedMatters) {
   const std::string a = fresh_dir("det_a"), b = fresh_dir("det_b"), c = fresh_dir("det_c");
   const std::string scenario = source("experiments/thesis.argos");

@@ -143,6 +143,7 @@ std::string broken_promise(const Scenario& s) {
   const CosimDef& c = s.cosim;
   if (!(c.tick_deadline > 0 && c.tick_deadline <= 60)) return "tick_deadline";
   if (!(c.liveliness_timeout > 0 && c.liveliness_timeout <= 60)) return "liveliness_timeout";
+  if (!(c.reading_spread >= 0 && c.reading_spread <= 0.9)) return "reading_spread";
   if (c.log_every < 1 || c.log_every > 100000) return "log_every";
   return {};
 }

@@ -229,6 +229,7 @@ TEST(ScenarioLoader, OptionalSectionsTakeTheStructDefaults) {
   EXPECT_EQ(s.cosim.mode, cosim_defaults.mode);
   EXPECT_EQ(s.cosim.tick_deadline, cosim_defaults.tick_deadline);
   EXPECT_EQ(s.cosim.liveliness_timeout, cosim_defaults.liveliness_timeout);
+  EXPECT_EQ(s.cosim.reading_spread, 0.0);
   EXPECT_EQ(s.cosim.log_every, cosim_defaults.log_every);
   ASSERT_EQ(s.robots.size(), 1u);
   EXPECT_EQ(s.robots[0].rab_range, RobotDef{}.rab_range);
@@ -250,7 +251,8 @@ TEST(ScenarioLoader, ReadsEverySectionAndConvertsDegrees) {
   xml.tail = R"(<physics_engines><dynamics2d id="d" iterations="100"/><pointmass3d id="p"/></physics_engines>
     <media><range_and_bearing id="rab2" check_occlusions="false" noise_std_dev="1" packet_drop_prob="0.25"/></media>
     <visualization><qt-opengl><camera><placement idx="0" position="0,0,1"/></camera></qt-opengl></visualization>
-    <cosimulation><time mode="realtime" tick_deadline="60" liveliness_timeout="0.5"/><output log_every="100000"/>
+    <cosimulation><time mode="realtime" tick_deadline="60" liveliness_timeout="0.5" reading_spread="0.9"/>
+    <output log_every="100000"/>
     </cosimulation>)";
   const Scenario s = parse(xml);
   EXPECT_EQ(s.experiment.length, 0.0);
@@ -281,6 +283,7 @@ TEST(ScenarioLoader, ReadsEverySectionAndConvertsDegrees) {
   EXPECT_EQ(s.cosim.mode, TimeMode::Realtime);
   EXPECT_EQ(s.cosim.tick_deadline, 60.0);
   EXPECT_EQ(s.cosim.liveliness_timeout, 0.5);
+  EXPECT_EQ(s.cosim.reading_spread, 0.9);
   EXPECT_EQ(s.cosim.log_every, 100000);
   EXPECT_EQ(s.find_robot("E"), &s.robots[1]);
   EXPECT_EQ(s.find_robot("e"), nullptr);
@@ -597,6 +600,9 @@ TEST(ScenarioErrors, OutOfRangeValuesElsewhere) {
                      "(a number in (0, 60])"});
   xml.tail = R"(<cosimulation><time liveliness_timeout="61"/></cosimulation>)";
   expect_error(xml, {"time@liveliness_timeout: '61' is out of range (a number in (0, 60])"});
+  xml.tail = R"(<cosimulation><time reading_spread="0.95"/></cosimulation>)";
+  expect_error(xml, {"/argos-configuration/cosimulation/time@reading_spread: '0.95' is out of range "
+                     "(a number in [0, 0.9])"});
   xml.tail = R"(<cosimulation><output log_every="0"/></cosimulation>)";
   expect_error(xml, {"/argos-configuration/cosimulation/output@log_every: '0' is out of range "
                      "(an integer in [1, 100000])"});

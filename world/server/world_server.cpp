@@ -398,48 +398,84 @@ class Server {
       barrier_.responsive_floor = responsive_count();
       std::fill(barrier_.answered_tick.begin(), barrier_.answered_tick.end(), false);
       for (std::size_t i = 0; i < owners_.size(); ++i) owners_[i] = owner_message(i);
-      const auto now = Clock::now();
-      for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
-        CommandSlot& slot = barrier_.slots[i];
-        // It owes an answer from now on; behind an impaired link, from when the readings are delivered.
-        if (!slot.owing_since && !sensor_links_[i].impaired()) slot.owing_since = now;
-      }
       // A command for this tick may have raced ahead of the reset (impossible in lockstep: agents answer
       // only the readings they got), so nothing else to carry over.
     }
-    for (std::size_t i = 0; i < world_.robot_count(); ++i) {
-      if (world_.robot(i).kind == RobotKind::FootBot) {
-        const FootBotSenses& senses = world_.foot_bot_senses(i);
-        msg::FootBotSensors& out = foot_bot_msgs_[i];
-        out.tick(world_.tick());
-        out.time(world_.time());
-        out.x(senses.pose.x);
-        out.y(senses.pose.y);
-        out.yaw(senses.pose.yaw);
-        for (std::size_t s = 0; s < out.proximity().size(); ++s) {
-          out.proximity()[s] = static_cast<float>(senses.proximity.value[s]);
-          out.proximity_angle()[s] = static_cast<float>(senses.proximity.angle[s]);
-        }
-        for (std::size_t g = 0; g < out.ground().size(); ++g) out.ground()[g] = static_cast<float>(senses.ground[g]);
-        fill_rab(world_.rab_inbox(i), out.rab());
-        fill_camera(senses.camera, out.camera());
-        out.owner(owners_[i]);
-        send_readings(i, out);
-      } else {
-        const EyeBotSenses& senses = world_.eye_bot_senses(i);
-        msg::EyeBotSensors& out = eye_bot_msgs_[i];
-        out.tick(world_.tick());
-        out.time(world_.time());
-        out.x(senses.pose.x);
-        out.y(senses.pose.y);
-        out.z(senses.pose.z);
-        out.yaw(senses.pose.yaw);
-        out.altitude(senses.altitude);
-        out.flight_state(to_wire(senses.flight_state));
-        fill_rab(world_.rab_inbox(i), out.rab());
-        out.owner(owners_[i]);
-        send_readings(i, out);
+    // Every robot's readings are taken from this tick's state now; they leave now, or spread over the tick.
+    for (std::size_t i = 0; i < world_.robot_count(); ++i) fill_readings(i);
+    const std::size_t n = world_.robot_count();
+    next_reading_ = 0;
+    reading_window_ = Clock::duration::zero();
+    readings_base_ = Clock::now();
+    if (options_.mode == TimeMode::Realtime && scenario_.cosim.reading_spread > 0 && n > 1) {
+      // reading_spread of what is left of the tick period after the step, so that a late world shortens the
+      // spread instead of sending readings past the tick's end.
+      const Clock::duration left = realtime_tick_end() - readings_base_;
+      if (left > Clock::duration::zero()) {
+        reading_window_ = std::chrono::duration_cast<Clock::duration>(left * scenario_.cosim.reading_spread);
       }
+    }
+    send_due_readings();
+  }
+
+  // Realtime, the end of the current tick: the wall time its commands are due by and the next step starts.
+  Clock::time_point realtime_tick_end() const {
+    return start_ + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>((world_.tick() + 1) * world_.tick_period()));
+  }
+
+  // When robot i's readings leave: i/n of the way through the reading window (all at once without one).
+  Clock::time_point reading_due(std::size_t i) const {
+    return readings_base_ + reading_window_ * static_cast<Clock::rep>(i) / static_cast<Clock::rep>(world_.robot_count());
+  }
+
+  // Sends the readings that are due and returns when the next one is (time_point::max() when all are out).
+  Clock::time_point send_due_readings() {
+    const std::size_t n = world_.robot_count();
+    const Clock::time_point now = Clock::now();
+    while (next_reading_ < n && reading_due(next_reading_) <= now) {
+      const std::size_t i = next_reading_++;
+      reading_offset_.record(seconds_between(readings_base_, Clock::now()));
+      if (world_.robot(i).kind == RobotKind::FootBot) {
+        send_readings(i, foot_bot_msgs_[i]);
+      } else {
+        send_readings(i, eye_bot_msgs_[i]);
+      }
+    }
+    return next_reading_ < n ? reading_due(next_reading_) : Clock::time_point::max();
+  }
+
+  // Robot i's readings of this tick, into its message (sent by send_due_readings).
+  void fill_readings(std::size_t i) {
+    if (world_.robot(i).kind == RobotKind::FootBot) {
+      const FootBotSenses& senses = world_.foot_bot_senses(i);
+      msg::FootBotSensors& out = foot_bot_msgs_[i];
+      out.tick(world_.tick());
+      out.time(world_.time());
+      out.x(senses.pose.x);
+      out.y(senses.pose.y);
+      out.yaw(senses.pose.yaw);
+      for (std::size_t s = 0; s < out.proximity().size(); ++s) {
+        out.proximity()[s] = static_cast<float>(senses.proximity.value[s]);
+        out.proximity_angle()[s] = static_cast<float>(senses.proximity.angle[s]);
+      }
+      for (std::size_t g = 0; g < out.ground().size(); ++g) out.ground()[g] = static_cast<float>(senses.ground[g]);
+      fill_rab(world_.rab_inbox(i), out.rab());
+      fill_camera(senses.camera, out.camera());
+      out.owner(owners_[i]);
+    } else {
+      const EyeBotSenses& senses = world_.eye_bot_senses(i);
+      msg::EyeBotSensors& out = eye_bot_msgs_[i];
+      out.tick(world_.tick());
+      out.time(world_.time());
+      out.x(senses.pose.x);
+      out.y(senses.pose.y);
+      out.z(senses.pose.z);
+      out.yaw(senses.pose.yaw);
+      out.altitude(senses.altitude);
+      out.flight_state(to_wire(senses.flight_state));
+      fill_rab(world_.rab_inbox(i), out.rab());
+      out.owner(owners_[i]);
     }
   }
 
@@ -448,7 +484,10 @@ class Server {
   void mark_published(std::size_t i) {
     const auto now = Clock::now();
     std::lock_guard<std::mutex> lock(barrier_.mutex);
-    barrier_.slots[i].published_at = now;
+    CommandSlot& slot = barrier_.slots[i];
+    slot.published_at = now;
+    // It owes an answer from now on (behind an impaired link: from when the link delivers the readings).
+    if (!slot.owing_since) slot.owing_since = now;
   }
 
   // ---- commands in (DDS listener threads) ------------------------------------------------------------------
@@ -718,15 +757,17 @@ class Server {
   }
 
   void wait_realtime(const std::atomic<bool>& stop) {
-    const Clock::time_point due = start_ + std::chrono::duration_cast<Clock::duration>(
-                                  std::chrono::duration<double>((world_.tick() + 1) * world_.tick_period()));
+    const Clock::time_point due = realtime_tick_end();
     while (!stop && Clock::now() < due) {
-      // The network links' scheduler: deliver whatever is due, then sleep until the next delivery or the tick.
+      // The scheduler of spread readings and of the network links: send and deliver whatever is due, then
+      // sleep until the next of them or the tick's end.
+      const Clock::time_point next_reading = send_due_readings();
       const Clock::time_point next_delivery = deliver_due_realtime();
       std::this_thread::sleep_until(std::min<Clock::time_point>(
-          {due, next_delivery, Clock::now() + std::chrono::milliseconds(100)}));
+          {due, next_reading, next_delivery, Clock::now() + std::chrono::milliseconds(100)}));
     }
     if (stop) return;  // not stepped: nobody missed it
+    send_due_readings();
     deliver_due_realtime();
     std::lock_guard<std::mutex> lock(barrier_.mutex);
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
@@ -1135,6 +1176,9 @@ class Server {
                                      {"publish", profile_sum_.publish / n},
                                      {"waiting_for_agents", wait_ms_total_ / n}};
     result["tick_wall_ms"] = latency_json(tick_wall_);
+    // Realtime: the share of the tick the readings were spread over (0: all at the tick's start).
+    result["reading_spread"] = options_.mode == TimeMode::Realtime ? scenario_.cosim.reading_spread : 0.0;
+    result["reading_offset_ms"] = latency_json(reading_offset_);
     result["startup_resends"] = startup_resends_;
     result["repair_resends"] = repair_resends_;
     // Unix time the step loop ended: with first_tick_answered_epoch_s it brackets the ticks after tick 0, for a
@@ -1190,6 +1234,10 @@ class Server {
   std::vector<std::unique_ptr<FootBotCommandReader>> foot_bot_readers_;
   std::vector<std::unique_ptr<EyeBotCommandReader>> eye_bot_readers_;
   std::unique_ptr<StatusWriter> status_writer_;
+  // The readings of the current tick and how far they are out (realtime spreads them, reading_spread).
+  std::size_t next_reading_ = 0;
+  Clock::time_point readings_base_;
+  Clock::duration reading_window_ = Clock::duration::zero();
   std::vector<msg::FootBotSensors> foot_bot_msgs_;
   std::vector<msg::AgentOwner> owners_;  // per robot, as the readings of the current tick name them
   std::vector<msg::EyeBotSensors> eye_bot_msgs_;
@@ -1199,6 +1247,7 @@ class Server {
   double wall_seconds_ = 0;
   double wait_ms_total_ = 0;
   LatencyHistogram tick_wall_;  // publish to status, per tick (main thread only)
+  LatencyHistogram reading_offset_;  // per reading: how far into its tick's publication it left (main thread)
   std::uint64_t startup_resends_ = 0;  // tick-0 readings written again (repair_readings)
   std::uint64_t repair_resends_ = 0;   // readings of later ticks written again (repair_readings)
   std::vector<std::optional<SensorsSample>> delivered_;  // lockstep: the newest readings an impaired link delivered
