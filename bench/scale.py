@@ -9,7 +9,7 @@ eye-bots on a circle; 10 ticks per simulated second), runs `swarm run` on it and
              shutdown left out): CPU time per tick of the world, of an agent and in total, how busy the machine
              was, and its context switches per tick (/proc/stat: the whole machine, so run it on an idle one)
   realtime   at the scenario's 10 Hz: the share of commands that missed their tick, round trip p50/p99/max, with
-             the readings spread over half the tick (--reading-spread; 0 wakes every agent at the tick's start)
+             the readings spread over 80 % of the tick (--reading-spread; 0 wakes every agent at the tick's start)
   start-up   `swarm run` launched -> tick 0 answered by every agent (simple discovery, or a Fast DDS discovery
              server with --discovery server)
   memory     resident memory, threads and file descriptors per agent and of the world, /dev/shm in use
@@ -366,7 +366,7 @@ def main():
                              "none")
     parser.add_argument("--lockstep-ticks", type=int, default=300, help="ticks per lockstep run")
     parser.add_argument("--realtime-seconds", type=float, default=20.0, help="simulated s per realtime run")
-    parser.add_argument("--reading-spread", default="0.5",
+    parser.add_argument("--reading-spread", default="0.8",
                         help="comma-separated shares of the tick the world spreads the readings over in the realtime "
                              "runs (<time reading_spread>; 0 = every agent woken at the tick's start), one run each")
     parser.add_argument("--seed", type=int, default=1)
