@@ -9,6 +9,7 @@ swarm_add_test(test_rab_medium SOURCES test_rab_medium.cpp LIBS swarm_world_mode
 # world simulation tests (lead)
 swarm_add_test(test_impairment SOURCES test_impairment.cpp LIBS swarm_world_models)
 swarm_add_test(test_world SOURCES test_world.cpp LIBS swarm_world_sim)
+swarm_add_test(test_ground_physics SOURCES test_ground_physics.cpp LIBS swarm_world_sim)
 swarm_add_test(test_latency_histogram SOURCES test_latency_histogram.cpp LIBS swarm_world_models)
 
 # issue 3: floor and ground sensors, omnidirectional camera, the world's devices, --list, leds.csv

@@ -162,9 +162,23 @@ void GroundPhysics::step(double dt, int substeps) {
         memo.cos_angle = std::cos(angle);
         memo.sin_angle = std::sin(angle);
       }
-      body->SetLinearVelocity(b2Vec2(static_cast<float>(chassis.forward * memo.cos_angle),
-                                     static_cast<float>(chassis.forward * memo.sin_angle)));
-      body->SetAngularVelocity(static_cast<float>(chassis.yaw_rate));
+      const b2Vec2 velocity(static_cast<float>(chassis.forward * memo.cos_angle),
+                            static_cast<float>(chassis.forward * memo.sin_angle));
+      const auto angular_velocity = static_cast<float>(chassis.yaw_rate);
+      if (params_.integrate_free_bodies && body->GetContactList() == nullptr) {
+        // Nothing within Box2D's contact margin (0.1 m around each body, while a foot-bot moves 3.2 mm a
+        // sub-step at most): nothing to collide with before a contact appears, which sends it back to Box2D.
+        if (body->IsAwake()) body->SetAwake(false);
+        memo.free = true;
+        integrate_free(body, velocity, angular_velocity, static_cast<float>(h));
+        continue;
+      }
+      if (memo.free) {
+        body->SetAwake(true);  // asleep only because it was free; at rest it falls asleep as Box2D decides
+        memo.free = false;
+      }
+      body->SetLinearVelocity(velocity);
+      body->SetAngularVelocity(angular_velocity);
     }
     world_->Step(static_cast<float>(h), params_.velocity_iterations, params_.position_iterations);
   }
@@ -174,6 +188,24 @@ void GroundPhysics::step(double dt, int substeps) {
     states_[i].y = p.y;
     states_[i].yaw = std::remainder(static_cast<double>(bodies_[i]->GetAngle()), 2 * M_PI);
   }
+}
+
+void GroundPhysics::integrate_free(b2Body* body, const b2Vec2& velocity, float angular_velocity, float h) {
+  // b2Island::Solve for a lone dynamic body, float for float: no gravity, force or damping change the velocity
+  // (each adds an exact zero or multiplies by an exact one), no constraint moves it, then the speed limits and
+  // the explicit step. SetTransform then leaves the body where SynchronizeTransform would have (the circle's
+  // centre of mass is the body origin) and moves its broad-phase proxy, so that Box2D finds the first contact.
+  b2Vec2 v = velocity;
+  float w = angular_velocity;
+  const b2Vec2 translation = h * v;
+  if (b2Dot(translation, translation) > b2_maxTranslationSquared) v *= b2_maxTranslation / translation.Length();
+  const float rotation = h * w;
+  if (rotation * rotation > b2_maxRotationSquared) w *= b2_maxRotation / b2Abs(rotation);
+  b2Vec2 c = body->GetWorldCenter();
+  float a = body->GetAngle();
+  c += h * v;
+  a += h * w;
+  body->SetTransform(c, a);
 }
 
 }  // namespace swarm::world

@@ -19,6 +19,12 @@ struct GroundPhysicsParams {
   double friction = 0.3;           // body-body and body-wall contact friction
   int velocity_iterations = 8;     // Box2D solver iterations per sub-step
   int position_iterations = 3;
+  // A foot-bot with no contact of any kind (its fattened bounds overlap no other body's, not even a wall's) is
+  // integrated here exactly as Box2D's island solver would (the same float operations, so the same pose) and
+  // kept asleep for Box2D, which then skips it: most robots of a sparse swarm cost a few operations a sub-step
+  // instead of an island of their own. false: every robot goes through Box2D's solver (the reference of the
+  // tests).
+  bool integrate_free_bodies = true;
 };
 
 struct FootBotBodyState {
@@ -70,7 +76,10 @@ class GroundPhysics {
     bool heading_valid = false;
     float angle = 0;                              // Box2D's body angle, and its cos and sin as doubles
     double cos_angle = 1, sin_angle = 0;
+    bool free = false;                            // integrated here last sub-step (asleep for Box2D)
   };
+  // One sub-step of h of a body without contacts at velocity (v, w): b2Island::Solve's integration for it.
+  static void integrate_free(b2Body* body, const b2Vec2& velocity, float angular_velocity, float h);
 
   struct WheelCacheSlot {
     bool used = false;
