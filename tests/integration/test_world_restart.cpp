@@ -23,6 +23,11 @@ std::vector<std::string> world_argv(const std::string& out, int domain, const ch
 }
 
 TEST(WorldRestart, AgentsOutliveAKilledWorldAndDriveItsReplacement) {
+  // Over UDP, for the whole test (the probe, the worlds and the agents inherit it): a SIGKILL can land while the
+  // world holds a Fast DDS shared-memory lock it shares with an agent, and that agent's Fast DDS thread then aborts
+  // on the lock's timeout (seen once in a clean-clone .ci/run; docs/robustness.md, "the world is SIGKILLed"). This test is about the
+  // agents' side of a lost world, which that defect of the shared-memory transport would only make flaky.
+  ::setenv("SWARM_TRANSPORT", "udp", 1);
   const std::string out = fresh_dir("world_restart");
   const auto shm_before = shm_files();
   const int domain = test_domain(37);

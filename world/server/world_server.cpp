@@ -445,16 +445,23 @@ class Server {
     return next_reading_ < n ? reading_due(next_reading_) : Clock::time_point::max();
   }
 
+  // What both kinds' readings carry: the tick, its time, the robot's owner and its pose in the plane.
+  template <class SensorsMsg, class Pose>
+  void fill_common(std::size_t i, const Pose& pose, SensorsMsg& out) const {
+    out.tick(world_.tick());
+    out.time(world_.time());
+    out.owner(owners_[i]);
+    out.x(pose.x);
+    out.y(pose.y);
+    out.yaw(pose.yaw);
+  }
+
   // Robot i's readings of this tick, into its message (sent by send_due_readings).
   void fill_readings(std::size_t i) {
     if (world_.robot(i).kind == RobotKind::FootBot) {
       const FootBotSenses& senses = world_.foot_bot_senses(i);
       msg::FootBotSensors& out = foot_bot_msgs_[i];
-      out.tick(world_.tick());
-      out.time(world_.time());
-      out.x(senses.pose.x);
-      out.y(senses.pose.y);
-      out.yaw(senses.pose.yaw);
+      fill_common(i, senses.pose, out);
       for (std::size_t s = 0; s < out.proximity().size(); ++s) {
         out.proximity()[s] = static_cast<float>(senses.proximity.value[s]);
         out.proximity_angle()[s] = static_cast<float>(senses.proximity.angle[s]);
@@ -462,20 +469,14 @@ class Server {
       for (std::size_t g = 0; g < out.ground().size(); ++g) out.ground()[g] = static_cast<float>(senses.ground[g]);
       fill_rab(world_.rab_inbox(i), out.rab());
       fill_camera(senses.camera, out.camera());
-      out.owner(owners_[i]);
     } else {
       const EyeBotSenses& senses = world_.eye_bot_senses(i);
       msg::EyeBotSensors& out = eye_bot_msgs_[i];
-      out.tick(world_.tick());
-      out.time(world_.time());
-      out.x(senses.pose.x);
-      out.y(senses.pose.y);
+      fill_common(i, senses.pose, out);
       out.z(senses.pose.z);
-      out.yaw(senses.pose.yaw);
       out.altitude(senses.altitude);
       out.flight_state(to_wire(senses.flight_state));
       fill_rab(world_.rab_inbox(i), out.rab());
-      out.owner(owners_[i]);
     }
   }
 
