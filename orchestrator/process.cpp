@@ -17,7 +17,7 @@ namespace swarm::orchestrator {
 ProcessGroup::~ProcessGroup() { stop_all(std::chrono::milliseconds(2000)); }
 
 std::size_t ProcessGroup::start(const std::string& name, const std::vector<std::string>& argv,
-                                const std::string& log_path) {
+                                const std::string& log_path, const StopPolicy& stop) {
   if (argv.empty()) throw std::invalid_argument("empty argv for " + name);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -33,7 +33,7 @@ std::size_t ProcessGroup::start(const std::string& name, const std::vector<std::
   }
   if (pid == 0) {
     // Child: die with the orchestrator, whatever kills it.
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    ::prctl(PR_SET_PDEATHSIG, stop.signal);
     if (::getppid() != parent) ::_exit(127);  // the orchestrator died before prctl took effect
     ::setpgid(0, 0);  // own process group: a Ctrl-C on the terminal reaches the orchestrator only
     ::dup2(log_fd, STDOUT_FILENO);
@@ -54,6 +54,7 @@ std::size_t ProcessGroup::start(const std::string& name, const std::vector<std::
   child.argv = argv;
   child.log_path = log_path;
   child.pid = pid;
+  child.stop = stop;
   children_.push_back(std::move(child));
   return children_.size() - 1;
 }
@@ -108,19 +109,22 @@ void ProcessGroup::signal(std::size_t index, int signo) {
 }
 
 void ProcessGroup::stop_all(std::chrono::milliseconds grace) {
-  for (std::size_t i = 0; i < children_.size(); ++i) {
-    if (children_[i].running()) {
-      ::kill(children_[i].pid, SIGCONT);  // a stopped child cannot handle SIGTERM
-      ::kill(children_[i].pid, SIGTERM);
+  for (const bool after_others : {false, true}) {
+    for (const Child& c : children_) {
+      if (c.running() && c.stop.after_others == after_others) {
+        ::kill(c.pid, SIGCONT);  // a stopped child cannot handle its stop signal
+        ::kill(c.pid, c.stop.signal);
+      }
     }
-  }
-  const auto deadline = std::chrono::steady_clock::now() + grace;
-  for (std::size_t i = 0; i < children_.size(); ++i) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline -
-                                                                            std::chrono::steady_clock::now());
-    if (!wait(i, std::max(left, std::chrono::milliseconds(0)))) {
-      ::kill(children_[i].pid, SIGKILL);
-      wait(i, std::chrono::milliseconds(2000));
+    const auto deadline = std::chrono::steady_clock::now() + grace;
+    for (std::size_t i = 0; i < children_.size(); ++i) {
+      if (children_[i].stop.after_others != after_others) continue;
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline -
+                                                                              std::chrono::steady_clock::now());
+      if (!wait(i, std::max(left, std::chrono::milliseconds(0)))) {
+        ::kill(children_[i].pid, SIGKILL);
+        wait(i, std::chrono::milliseconds(2000));
+      }
     }
   }
 }

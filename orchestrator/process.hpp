@@ -2,6 +2,7 @@
 // Child processes of the orchestrator: started with their output in a log file, tied to the orchestrator's
 // life (PR_SET_PDEATHSIG: if `swarm` is killed, even with SIGKILL, its children get SIGTERM and close their
 // DDS participants cleanly), reaped, and stopped with a grace period before SIGKILL.
+#include <signal.h>
 #include <sys/types.h>
 
 #include <chrono>
@@ -16,9 +17,18 @@ struct ChildExit {
   int code = 0;    // exit code, or the signal number when signaled
 };
 
+// How a child is asked to stop, by stop_all() and when the orchestrator dies (PR_SET_PDEATHSIG).
+struct StopPolicy {
+  int signal = SIGTERM;
+  // Stopped in a second round, once every other child has exited (or was killed): a service the others talk
+  // to until they close their participants, such as the discovery server.
+  bool after_others = false;
+};
+
 struct Child {
   std::string name;               // e.g. "world", "fb0"
   std::vector<std::string> argv;
+  StopPolicy stop;
   std::string log_path;
   pid_t pid = -1;
   std::optional<ChildExit> exit;  // set once reaped
@@ -33,7 +43,8 @@ class ProcessGroup {
   ProcessGroup& operator=(const ProcessGroup&) = delete;
 
   // Starts argv[0] with argv; stdout and stderr go to log_path. Returns the child's index. Throws on failure.
-  std::size_t start(const std::string& name, const std::vector<std::string>& argv, const std::string& log_path);
+  std::size_t start(const std::string& name, const std::vector<std::string>& argv, const std::string& log_path,
+                    const StopPolicy& stop = {});
 
   // Reaps children that exited, without blocking. Returns the indices reaped by this call.
   std::vector<std::size_t> poll();
@@ -41,7 +52,9 @@ class ProcessGroup {
   bool wait(std::size_t index, std::chrono::milliseconds timeout);
 
   void signal(std::size_t index, int signo);
-  // SIGTERM to every running child, then SIGKILL to those still running after `grace`.
+  // Each running child's stop signal (SIGTERM unless its StopPolicy says otherwise), then SIGKILL to those still
+  // running after `grace`; children stopped `after_others` get the same treatment once the rest are gone, with
+  // a grace of their own.
   void stop_all(std::chrono::milliseconds grace);
 
   const Child& child(std::size_t index) const { return children_[index]; }

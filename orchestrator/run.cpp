@@ -219,8 +219,10 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     // included, is its client; clients retry until it answers.
     const int port = 11811 + domain;
     try {
+      // Stopped with SIGINT, the signal it shuts down cleanly on (on SIGTERM it dies and leaves its own
+      // segments, and every client's port it had opened, in /dev/shm), and last, once no client needs it.
       processes.start("discovery", {discovery_server, "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)},
-                      options.out_dir + "/logs/discovery.log");
+                      options.out_dir + "/logs/discovery.log", StopPolicy{SIGINT, true});
     } catch (const std::exception& e) {
       std::cerr << "swarm: error: " << e.what() << "\n";
       return 1;
@@ -358,6 +360,9 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   summary["domain"] = domain;
   summary["discovery"] = discovery;
   summary["transport"] = options.transport;
+  // Fast DDS files in /dev/shm that no live process held once everything had stopped, removed here: 0 when
+  // every participant (the discovery server's too) closed cleanly.
+  summary["stale_shm_removed"] = cleanup.removed.size() + orphans.removed.size();
   summary["faults"]["injected"] = supervisor.injected();
   summary["faults"]["agent_exits"] = supervisor.exits();
   std::ofstream(options.out_dir + "/summary.json") << summary.dump(2) << "\n";

@@ -109,6 +109,32 @@ TEST(ThesisRun, RealtimeReadingsSpreadOverTheTickAndTheSwarmStillForms) {
   EXPECT_LT(summary["formation"]["ebc"]["max_angular_gap_error_deg"].get<double>(), 10.0);
 }
 
+// With a discovery server (the default above 16 robots), every process, the server included, closes its
+// participant: the orchestrator finds nothing in /dev/shm to clean up. The server is stopped last and with the
+// signal it shuts down cleanly on; killed with SIGTERM first, it used to leave its segments and every client's
+// port behind (two files per participant).
+TEST(ThesisRun, WithADiscoveryServerEveryProcessLeavesCleanly) {
+  const std::string out = fresh_dir("discovery_server");
+  const auto shm_before = shm_files();
+  const CliResult result = run_swarm({"run", source("experiments/thesis.argos"), "--out", out, "--duration", "3",
+                                      "--discovery", "server", "--domain", std::to_string(test_domain(7)), "--quiet"},
+                                     out + "/swarm.log");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  EXPECT_EQ(summary["discovery"], "server");
+  EXPECT_EQ(summary["ticks"], 30);
+  EXPECT_EQ(summary["stale_shm_removed"], 0) << read_file(out + "/swarm.log");
+  std::size_t servers = 0;
+  for (const auto& process : summary["processes"]) {
+    EXPECT_EQ(process["exit"], "code 0") << process["name"];
+    if (process["name"] == "discovery") ++servers;
+  }
+  EXPECT_EQ(servers, 1u);
+  for (const auto& f : stale_shm(shm_before, process_pids(read_file(out + "/summary.json")))) {
+    ADD_FAILURE() << "stale /dev/shm/" << f;
+  }
+}
+
 TEST(ThesisRun, LockstepRerunsAreByteIdenticalAndTheSeedMatters) {
   const std::string a = fresh_dir("det_a"), b = fresh_dir("det_b"), c = fresh_dir("det_c");
   const std::string scenario = source("experiments/thesis.argos");

@@ -17,6 +17,14 @@ std::string log_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("swarm_test_proc_" + name + ".log")).string();
 }
 
+// Blocks until a child has written "ready" into `fifo` (its traps are then in place).
+void await_ready(const std::string& fifo) {
+  std::ifstream ready(fifo);
+  std::string word;
+  ready >> word;
+  ASSERT_EQ(word, "ready");
+}
+
 TEST(ProcessGroup, ReportsExitCodeAndLogsOutput) {
   ProcessGroup group;
   const auto i = group.start("sh", {"/bin/sh", "-c", "echo hello; exit 3"}, log_path("exit"));
@@ -51,12 +59,7 @@ TEST(ProcessGroup, StopAllKillsWhatIgnoresSigterm) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const auto i = group.start("stubborn", {"/bin/sh", "-c", "trap '' TERM; echo ready > " + fifo + "; exec sleep 30"},
                              log_path("stubborn"));
-  {
-    std::ifstream ready(fifo);
-    std::string word;
-    ready >> word;
-    ASSERT_EQ(word, "ready");
-  }
+  await_ready(fifo);
   ::unlink(fifo.c_str());
   group.stop_all(std::chrono::milliseconds(300));
   ASSERT_TRUE(group.child(i).exit.has_value());
@@ -64,6 +67,40 @@ TEST(ProcessGroup, StopAllKillsWhatIgnoresSigterm) {
   EXPECT_EQ(group.child(i).exit->code, SIGKILL);
   ASSERT_EQ(group.unclean_exit_pids().size(), 1u);
   EXPECT_EQ(group.unclean_exit_pids()[0], group.child(i).pid);
+}
+
+TEST(ProcessGroup, StopAllStopsAServiceLastWithItsOwnSignal) {
+  ProcessGroup group;
+  // A client that leaves a mark when it gets SIGTERM, and a service that, on SIGINT, says whether the client's
+  // mark was already there. The service has no TERM trap: SIGTERM would kill it (exit "signal 15").
+  const std::string mark = log_path("client") + ".mark";
+  const std::string client_fifo = log_path("client") + ".fifo", service_fifo = log_path("service") + ".fifo";
+  for (const auto& f : {mark, client_fifo, service_fifo}) ::unlink(f.c_str());
+  ASSERT_EQ(::mkfifo(client_fifo.c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo(service_fifo.c_str(), 0600), 0);
+  const auto service = group.start(
+      "service",
+      {"/bin/sh", "-c",
+       "trap 'if [ -e " + mark + " ]; then echo after; else echo before; fi; kill $!; exit 0' INT; echo ready > " +
+           service_fifo + "; sleep 30 & wait $!"},
+      log_path("service"), StopPolicy{SIGINT, true});
+  const auto client = group.start(
+      "client", {"/bin/sh", "-c", "trap 'touch " + mark + "; kill $!; exit 0' TERM; echo ready > " + client_fifo +
+                                      "; sleep 30 & wait $!"},
+      log_path("client"));
+  await_ready(service_fifo);
+  await_ready(client_fifo);
+  group.stop_all(std::chrono::seconds(10));
+  ASSERT_TRUE(group.child(client).exit.has_value());
+  ASSERT_TRUE(group.child(service).exit.has_value());
+  EXPECT_FALSE(group.child(service).exit->signaled) << "signal " << group.child(service).exit->code;
+  EXPECT_EQ(group.child(service).exit->code, 0);
+  EXPECT_TRUE(group.unclean_exit_pids().empty());
+  std::ifstream in(log_path("service"));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "after") << "the service was stopped before its client had exited";
+  for (const auto& f : {mark, client_fifo, service_fifo}) ::unlink(f.c_str());
 }
 
 TEST(ProcessGroup, SigtermEndsAWellBehavedChild) {

@@ -57,7 +57,9 @@ TEST(ScenarioFaults, ChaosIsReproducibleFromTheSeedAndStaysInItsWindow) {
     EXPECT_EQ(a.faults[i].time, b.faults[i].time);
     EXPECT_EQ(a.faults[i].robot, b.faults[i].robot);
     EXPECT_TRUE(a.faults[i].chaos);
-    if (i > 0) EXPECT_LE(a.faults[i - 1].time, a.faults[i].time);
+    if (i > 0) {
+      EXPECT_LE(a.faults[i - 1].time, a.faults[i].time);
+    }
     if (a.faults[i].action == FaultAction::Kill) {
       ++kills;
       EXPECT_GE(a.faults[i].time, 5.0);

@@ -190,7 +190,9 @@ TEST(OmnidirectionalCamera, BlobsAreTheNearestSortedAndCapped) {
   ASSERT_EQ(blobs.size(), kMaxBlobs);
   for (std::size_t i = 0; i < blobs.size(); ++i) {
     EXPECT_NEAR(blobs[i].distance, distances[i], 1e-12) << i;
-    if (i > 0) EXPECT_LE(blobs[i - 1].distance, blobs[i].distance);
+    if (i > 0) {
+      EXPECT_LE(blobs[i - 1].distance, blobs[i].distance);
+    }
     EXPECT_EQ(blobs[i].b, blobs[i].led + 1);
   }
 }
@@ -207,7 +209,9 @@ TEST(OmnidirectionalCamera, EmitterGridFindsEveryEmitterWithinReach) {
     std::vector<bool> found(emitters.size(), false);
     grid.query(center, 0.65, [&](std::int32_t e) { found[static_cast<std::size_t>(e)] = true; });
     for (std::size_t e = 0; e < emitters.size(); ++e) {
-      if ((emitters[e].position - center).norm() <= 0.65) EXPECT_TRUE(found[e]) << q << " " << e;
+      if ((emitters[e].position - center).norm() <= 0.65) {
+        EXPECT_TRUE(found[e]) << q << " " << e;
+      }
     }
   }
   EmitterGrid empty;
