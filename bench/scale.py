@@ -12,7 +12,9 @@ eye-bots on a circle; 10 ticks per simulated second), runs `swarm run` on it and
              the readings spread over 80 % of the tick (--reading-spread; 0 wakes every agent at the tick's start)
   start-up   `swarm run` launched -> tick 0 answered by every agent (simple discovery, or a Fast DDS discovery
              server with --discovery server)
-  memory     resident memory, threads and file descriptors per agent and of the world, /dev/shm in use
+  memory     resident memory, threads and file descriptors per agent and of the world, /dev/shm in use; per
+             agent also PSS (shared pages divided among the processes mapping them: RSS counts the ~14 MB of
+             shared libraries in full in every agent) and private memory (what the agent alone holds)
 
 It prints a table, writes bench/results/scale.csv and scale.json and, when matplotlib is there (Debian's
 python3-matplotlib, run with /usr/bin/python3), bench/results/scale_rtf.png: real-time factor against agents.
@@ -135,6 +137,24 @@ def process_facts(pid):
     return facts if "rss_mb" in facts else None
 
 
+def memory_split(pid):
+    """(PSS, private) MB of pid from /proc/<pid>/smaps_rollup. RSS counts every shared-library page the process
+    maps, in each of the N agents; PSS shares each page among the processes mapping it, and private memory is
+    what exiting the process would free."""
+    pss = private = None
+    try:
+        with open(f"/proc/{pid}/smaps_rollup") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                if key == "Pss":
+                    pss = int(value.split()[0]) / 1024.0
+                elif key in ("Private_Clean", "Private_Dirty"):
+                    private = (private or 0.0) + int(value.split()[0]) / 1024.0
+    except OSError:
+        return None
+    return (pss, private) if pss is not None and private is not None else None
+
+
 def shm_used_mb():
     st = os.statvfs("/dev/shm")
     return (st.f_blocks - st.f_bfree) * st.f_frsize / 2**20
@@ -143,12 +163,23 @@ def shm_used_mb():
 class Sample:
     """Resident memory, threads and descriptors of the run's processes, sampled while it runs."""
 
+    # smaps_rollup walks the page tables: read for this many agents per sample (in turn), not for all of them.
+    SPLIT_PER_SAMPLE = 16
+
     def __init__(self):
         self.agent = []  # (rss_mb, threads, fds) per agent per sample
+        self.agent_split = []  # (pss_mb, private_mb) of some agents per sample
         self.world = []
         self.shm_mb = 0.0
+        self.turn = 0
 
     def take(self, children, shm_base):
+        agents = [pid for pid, name in children if name.startswith("swarm_agent")]
+        for k in range(min(self.SPLIT_PER_SAMPLE, len(agents))):
+            split = memory_split(agents[(self.turn + k) % len(agents)])
+            if split:
+                self.agent_split.append(split)
+        self.turn += self.SPLIT_PER_SAMPLE
         for pid, name in children:
             facts = process_facts(pid)
             if not facts:
@@ -306,6 +337,8 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
         "steal_pct": round(100.0 * span[5] / (os.cpu_count() * (t1 - t0)), 1) if span else float("nan"),
         "agent_rss_mb": round(Sample.column(sample.agent, 0, lambda v: sum(v) / max(1, len(sample.agent))), 1),
         "agent_rss_max_mb": round(Sample.column(sample.agent, 0, max), 1),
+        "agent_pss_mb": round(Sample.column(sample.agent_split, 0, lambda v: sum(v) / max(1, len(sample.agent_split))), 1),
+        "agent_private_mb": round(Sample.column(sample.agent_split, 1, lambda v: sum(v) / max(1, len(sample.agent_split))), 1),
         "agent_threads": Sample.column(sample.agent, 1, max),
         "agent_fds": Sample.column(sample.agent, 2, max),
         "world_rss_mb": round(Sample.column(sample.world, 0, max), 1),
@@ -318,7 +351,7 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
 COLUMNS = ["agents", "mode", "discovery", "reading_spread", "ticks", "wall_s", "rtf", "ticks_per_s", "startup_s", "tick_p50_ms",
            "tick_p99_ms", "rtt_p50_ms", "rtt_p99_ms", "rtt_max_ms", "missed_pct", "world_step_ms", "publish_ms",
            "wait_ms", "cpu_world_ms", "cpu_agent_us", "cpu_total_ms", "busy_pct", "steal_pct", "ctx_switches_per_tick",
-           "agent_rss_mb", "agent_rss_max_mb", "agent_threads", "agent_fds",
+           "agent_rss_mb", "agent_rss_max_mb", "agent_pss_mb", "agent_private_mb", "agent_threads", "agent_fds",
            "world_rss_mb", "shm_mb"]
 
 

@@ -35,6 +35,11 @@ Participant::Participant(const ParticipantOptions& options)
   qos.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(60, 0);
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       eprosima::fastrtps::Duration_t(5, 0);
+  // Fast DDS preallocates one 64 KB send buffer per thread that might send (14 here: 896 KB, zeroed, so
+  // resident in every agent). A participant here mostly sends from one thread: four, and one more (kept) only
+  // when a send finds them all taken, so no send ever waits for a buffer.
+  qos.allocation().send_buffers.preallocated_number = 4;
+  qos.allocation().send_buffers.dynamic = true;
   if (udp_only_) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());

@@ -40,6 +40,9 @@ std::size_t ProcessGroup::start(const std::string& name, const std::vector<std::
     ::dup2(log_fd, STDERR_FILENO);
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    // Nothing else of the orchestrator's goes along: its own DDS participant's sockets and shared-memory
+    // descriptors are not close-on-exec, and a child holding them would keep them alive past the orchestrator.
+    ::close_range(3, ~0U, 0);
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);

@@ -165,7 +165,9 @@ bool wait_for_shm_cleanup(pid_t pid, std::chrono::seconds timeout) {
 // The owner is SIGKILLed. Its DDS writer stays matched (docs/wire.md), so fb0's readings keep naming it until
 // the world finds it silent for the scenario's liveliness_timeout (8 s here, so that the replacement surely
 // hears readings naming the dead owner). The replacement must not take the dead owner for a live one: it keeps
-// answering, and takes fb0 over once the world frees it.
+// answering, and takes fb0 over once the world frees it. The world frees fb0 after 8 wall seconds, while a
+// lockstep run without fb0 goes as fast as the host allows (1200 simulated s took 4.5 s on one machine), so the
+// run has no end of its own: once the replacement drives fb0, the test ends it as Ctrl-C would.
 TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
   const std::string out = fresh_dir("takeover");
   const auto shm_before = shm_files();
@@ -178,7 +180,7 @@ TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
   std::ofstream(scenario_path) << scenario;
 
   StatusProbe probe(domain);
-  SwarmCli cli({"run", scenario_path, "--out", out + "/run", "--duration", "1200", "--domain",
+  SwarmCli cli({"run", scenario_path, "--out", out + "/run", "--duration", "1000000", "--domain",
                 std::to_string(domain), "--quiet"},
                out + "/swarm.log");
   ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
@@ -196,15 +198,24 @@ TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
   const std::size_t replacement = extra.start("fb0-replacement", fb0_agent_argv(domain), log);
   const pid_t replacement_pid = extra.child(replacement).pid;
   ASSERT_TRUE(probe.wait_for_owner("fb0", replacement_pid, std::chrono::seconds(90))) << read_file(log);
-  ASSERT_TRUE(cli.running()) << "the run ended before the replacement took over; raise the duration";
+  ASSERT_TRUE(cli.running()) << "the run ended before the replacement took over";
+  // And it drives: the world takes its commands tick after tick.
+  const msg::RobotStatus taken = probe.robot("fb0");
+  EXPECT_TRUE(probe.wait_until(
+      [&](std::uint32_t, const std::map<std::string, msg::RobotStatus>& robots) {
+        return robots.at("fb0").last_command_tick() >= taken.last_command_tick() + 50;
+      },
+      std::chrono::seconds(60)))
+      << read_file(log);
   // It heard readings naming the dead owner, and did not give up.
   EXPECT_NE(read_file(log).find("the world takes commands from agent pid " + std::to_string(original) +
                                 "; answering until it is seen alive"),
             std::string::npos)
       << read_file(log);
 
-  const CliResult result = cli.finish(std::chrono::seconds(300));
-  ASSERT_EQ(result.exit_code, 0) << result.output;
+  cli.signal(SIGINT);
+  const CliResult result = cli.finish(std::chrono::seconds(60));
+  ASSERT_EQ(result.exit_code, 130) << result.output;
   extra.poll();
   ASSERT_TRUE(extra.child(replacement).running()) << "the replacement exited\n" << read_file(log);
   extra.signal(replacement, SIGTERM);
@@ -214,8 +225,7 @@ TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
   EXPECT_EQ(read_file(log).find("[error]"), std::string::npos) << read_file(log);
 
   const auto summary = nlohmann::json::parse(read_file(out + "/run/summary.json"));
-  EXPECT_TRUE(summary["completed"].get<bool>());
-  EXPECT_EQ(summary["ticks"], 12000);
+  EXPECT_FALSE(summary["completed"].get<bool>());
   const nlohmann::json& fb0 = robot_entry(summary, "fb0");
   EXPECT_EQ(fb0["owner_pid"], replacement_pid);
   EXPECT_TRUE(fb0["alive"].get<bool>());

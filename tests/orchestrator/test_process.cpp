@@ -1,12 +1,15 @@
-// Child supervision: exit codes, signals, stop_all's grace period and SIGKILL fallback, PR_SET_PDEATHSIG.
+// Child supervision: exit codes, signals, stop_all's grace period, order and SIGKILL fallback, PR_SET_PDEATHSIG, and
+// what a child inherits.
 #include "orchestrator/process.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -110,6 +113,27 @@ TEST(ProcessGroup, SigtermEndsAWellBehavedChild) {
   ASSERT_TRUE(group.wait(i, std::chrono::seconds(10)));
   EXPECT_TRUE(group.child(i).exit->signaled);
   EXPECT_EQ(group.child(i).exit->code, SIGTERM);
+}
+
+TEST(ProcessGroup, ChildInheritsOnlyItsStandardStreams) {
+  // A descriptor of the orchestrator's without close-on-exec, as its DDS participant's sockets are; numbered
+  // above those `ls` opens for itself.
+  const int opened = ::open("/dev/null", O_RDONLY);
+  ASSERT_GE(opened, 0);
+  const int inherited = ::fcntl(opened, F_DUPFD, 100);
+  ::close(opened);
+  ASSERT_GE(inherited, 100);
+  ProcessGroup group;
+  const auto i = group.start("fds", {"/bin/sh", "-c", "ls /proc/self/fd"}, log_path("fds"));
+  ASSERT_TRUE(group.wait(i, std::chrono::seconds(10)));
+  ::close(inherited);
+  EXPECT_EQ(group.child(i).exit->code, 0);
+  std::ifstream in(log_path("fds"));
+  std::vector<int> fds;
+  for (int fd; in >> fd;) fds.push_back(fd);
+  // 0, 1, 2 and the one `ls` opens to read the directory.
+  EXPECT_LE(fds.size(), 4u);
+  EXPECT_EQ(std::count(fds.begin(), fds.end(), inherited), 0) << "descriptor " << inherited << " was inherited";
 }
 
 TEST(ProcessGroup, MissingExecutableExitsWith127) {
