@@ -190,12 +190,15 @@ OwnerWatch::Participant guid_prefix(const wire::Participant& participant) {
 
 // The control loop, the same for both kinds: wait for readings, step the controller, answer with the tick.
 // It runs in its own thread, not in the DDS listener, and the listener only copies. Stepping inside the listener
-// saves a wake-up per tick (measured: about 15 % more lockstep ticks/s at 100 agents), but with agents that did,
-// the test that SIGKILLs an owner agent (DuplicateAgent.ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver)
-// failed twice: once in CI, the world aborting on a Fast DDS interprocess lock timeout right after the kill, and
-// once in a full local test run (the replacement never took the robot; the logs were not kept). It has not
-// failed with this design. Fast DDS releases its notification lock before it delivers, so the mechanism is not
-// understood; until it is, the short callback stays.
+// saves a wake-up per tick (measured: about 15 % more lockstep ticks/s at 100 agents); it was tried three times
+// and reverted each time after the test that SIGKILLs an owner agent
+// (DuplicateAgent.ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) failed:
+// - the replacement never took the robot over: the test's own fault, since fixed (its lockstep run ended before
+//   the world's 8 s liveliness timeout freed the robot, once agents or the host were fast enough);
+// - twice, the world aborted on a Fast DDS interprocess lock timeout right after the kill: a kill that lands
+//   while the agent holds a shared-memory lock it shares with the world (docs/robustness.md, known defect). Its
+//   chance grows with the rate of command writes, and a faster loop writes more often: 1 of 3 runs (2026-12-17)
+//   against none seen with this design. So the short callback stays while that defect is there.
 template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandType, class Controller>
 int control_loop(const AgentOptions& options, Controller& controller, const std::atomic<bool>& stop) {
   wire::Participant participant(wire::ParticipantOptions{options.domain, "swarm_agent_" + options.robot_id});

@@ -29,7 +29,10 @@ namespace {
 
 namespace msg = swarm_msgs::msg;
 
-constexpr const char* kDuration = "600";  // simulated s: 6000 lockstep ticks, a window of several wall seconds
+// A lockstep run goes as fast as the host and the agents allow (600 simulated s took 2.3 s on one machine), so the
+// runs here have no end of their own: each test ends its run, as Ctrl-C would, once what it waits for happened
+// and the swarm has run at least kTicks.
+constexpr const char* kDuration = "1000000";
 constexpr std::uint32_t kTicks = 6000;
 
 // fb0's agent as the orchestrator starts it for experiments/thesis.argos.
@@ -45,9 +48,9 @@ std::size_t count_lines_with(const std::string& text, const std::string& needle)
   return n;
 }
 
-void expect_finite_line(const std::string& out) {
+void expect_finite_line(const std::string& out, std::uint32_t ticks) {
   const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/poses.csv");
-  ASSERT_EQ(t.ticks.back(), kTicks);
+  ASSERT_EQ(t.ticks.back(), ticks);
   std::vector<Eigen::Vector2d> line;
   for (const auto& [id, rows] : t.by_robot) {
     for (const auto& row : rows) {
@@ -83,7 +86,7 @@ TEST(DuplicateAgent, SecondAgentForARobotIsToldAndExitsWhileTheFirstKeepsDriving
   const std::size_t duplicate = extra.start("fb0-duplicate", fb0_agent_argv(domain), log);
   const pid_t duplicate_pid = extra.child(duplicate).pid;
   ASSERT_TRUE(extra.wait(duplicate, std::chrono::seconds(60))) << "the duplicate did not exit\n" << read_file(log);
-  ASSERT_TRUE(cli.running()) << "the run ended before the duplicate was told; raise kDuration";
+  ASSERT_TRUE(cli.running()) << "the run ended before the duplicate was told";
   const orchestrator::ChildExit exit = *extra.child(duplicate).exit;
   EXPECT_FALSE(exit.signaled);
   EXPECT_EQ(exit.code, agent::kExitAnotherAgentOwnsRobot) << read_file(log);
@@ -100,19 +103,24 @@ TEST(DuplicateAgent, SecondAgentForARobotIsToldAndExitsWhileTheFirstKeepsDriving
   EXPECT_TRUE(probe.wait_for_tick(during.last_command_tick() + 20, std::chrono::seconds(60)));
   EXPECT_GT(probe.robot("fb0").last_command_tick(), during.last_command_tick());
 
-  const CliResult result = cli.finish(std::chrono::seconds(300));
-  ASSERT_EQ(result.exit_code, 0) << result.output;
+  ASSERT_TRUE(probe.wait_for_tick(kTicks, std::chrono::seconds(300)));
+  cli.signal(SIGINT);
+  const CliResult result = cli.finish(std::chrono::seconds(60));
+  ASSERT_EQ(result.exit_code, 130) << result.output;
   const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
-  EXPECT_TRUE(summary["completed"].get<bool>());
-  EXPECT_EQ(summary["ticks"], kTicks);
+  EXPECT_FALSE(summary["completed"].get<bool>());
+  const auto ticks = summary["ticks"].get<std::uint32_t>();
+  EXPECT_GE(ticks, kTicks);
   EXPECT_EQ(summary["messages"]["missed_commands"], 0);
   const nlohmann::json& fb0 = robot_entry(summary, "fb0");
   ASSERT_TRUE(fb0.is_object()) << summary.dump(2);
   EXPECT_EQ(fb0["owner_pid"], original);
   EXPECT_TRUE(fb0["alive"].get<bool>());
   // One command per tick taken for fb0, the original's: the duplicate's answers to the same ticks were
-  // rejected, not counted by the barrier a second time.
-  EXPECT_EQ(fb0["commands_received"], kTicks);
+  // rejected, not counted by the barrier a second time. (The run was stopped while it waited for a tick's
+  // answers, which may all have come: that tick is not stepped.)
+  EXPECT_GE(fb0["commands_received"].get<std::uint32_t>(), ticks);
+  EXPECT_LE(fb0["commands_received"].get<std::uint32_t>(), ticks + 1);
   EXPECT_EQ(fb0["commands_missed"], 0);
   EXPECT_GE(fb0["commands_rejected_by"]["not_owner"].get<int>(), 1) << fb0;
   EXPECT_EQ(fb0["commands_rejected"], fb0["commands_rejected_by"]["not_owner"]) << fb0;
@@ -122,7 +130,7 @@ TEST(DuplicateAgent, SecondAgentForARobotIsToldAndExitsWhileTheFirstKeepsDriving
     EXPECT_NE(e["event"], "owner_released") << e;
   }
   EXPECT_TRUE(reported) << summary["faults"].dump(2);
-  expect_finite_line(out);
+  expect_finite_line(out, ticks);
 
   for (pid_t pid : started) EXPECT_FALSE(process_exists(pid)) << pid;
   started.push_back(duplicate_pid);
@@ -168,7 +176,15 @@ bool wait_for_shm_cleanup(pid_t pid, std::chrono::seconds timeout) {
 // answering, and takes fb0 over once the world frees it. The world frees fb0 after 8 wall seconds, while a
 // lockstep run without fb0 goes as fast as the host allows (1200 simulated s took 4.5 s on one machine), so the
 // run has no end of its own: once the replacement drives fb0, the test ends it as Ctrl-C would.
+// Over UDP: a SIGKILL that lands while the owner holds a Fast DDS shared-memory lock it shares with the world
+// makes the world abort (docs/robustness.md, the known defect; seen in 1 of 3 runs of this test here when the
+// agents stepped inside the DDS listener, i.e. wrote commands faster). This test is about ownership, which that
+// defect would only make flaky; `Faults.*` kills agents over shared memory.
 TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
+  struct UdpForThisTest {
+    UdpForThisTest() { ::setenv("SWARM_TRANSPORT", "udp", 1); }  // for the replacement, started by the test
+    ~UdpForThisTest() { ::unsetenv("SWARM_TRANSPORT"); }
+  } udp;
   const std::string out = fresh_dir("takeover");
   const auto shm_before = shm_files();
   const int domain = test_domain(2);
@@ -180,8 +196,8 @@ TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
   std::ofstream(scenario_path) << scenario;
 
   StatusProbe probe(domain);
-  SwarmCli cli({"run", scenario_path, "--out", out + "/run", "--duration", "1000000", "--domain",
-                std::to_string(domain), "--quiet"},
+  SwarmCli cli({"run", scenario_path, "--out", out + "/run", "--duration", kDuration, "--domain",
+                std::to_string(domain), "--transport", "udp", "--quiet"},
                out + "/swarm.log");
   ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
   const pid_t original = agent_pid(cli.pid(), "fb0");
