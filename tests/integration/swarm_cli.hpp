@@ -220,7 +220,8 @@ inline std::set<std::string> shm_files() {
 // The pids of every process a run started, from its summary.json text ("processes").
 inline std::vector<pid_t> process_pids(const std::string& summary_text) {
   std::vector<pid_t> out;
-  for (const auto& p : nlohmann::json::parse(summary_text)["processes"]) out.push_back(p["pid"].get<pid_t>());
+  const nlohmann::json summary = nlohmann::json::parse(summary_text);  // named: it must outlive the loop
+  for (const auto& p : summary["processes"]) out.push_back(p["pid"].get<pid_t>());
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "swarm_cli.hpp"
@@ -88,26 +89,34 @@ BehaviourRun run_behaviour(const Behaviour& b) {
   const std::string out = fresh_dir(b.group);
   const auto shm_before = shm_files();
   const int domain = test_domain(b.domain_offset);
-  StatusProbe probe(domain);
-  // Simple discovery, whatever the size: the probe is an ordinary participant, and a run with a discovery server
-  // (`--discovery auto` above 16 robots) is only visible to the server's clients.
+  // Simple discovery whatever the size (`--discovery auto` would start a server above 16 robots; that path is
+  // ThesisRun.WithADiscoveryServerEveryProcessLeavesCleanly's).
   SwarmCli cli({"run", source("experiments/" + b.scenario), "--out", out, "--duration", std::to_string(b.duration),
                 "--domain", std::to_string(domain), "--discovery", "simple", "--quiet"},
                out + "/swarm.log");
-
-  // While it runs: one world and one agent process per robot, children of the orchestrator.
-  EXPECT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
-  const auto worlds = children_named(cli.pid(), "swarm_world");
-  const auto agents = children_named(cli.pid(), "swarm_agent");
-  EXPECT_EQ(worlds.size(), 1u);
-  EXPECT_EQ(agents.size(), b.robots);
-
   const CliResult result = cli.finish(std::chrono::seconds(300));
   EXPECT_EQ(result.exit_code, 0) << result.output;
 
-  for (pid_t pid : worlds) EXPECT_FALSE(process_exists(pid)) << "orphan world " << pid;
-  for (pid_t pid : agents) EXPECT_FALSE(process_exists(pid)) << "orphan agent " << pid;
-  for (const auto& f : stale_shm(shm_before, concat(worlds, agents))) ADD_FAILURE() << "stale /dev/shm/" << f;
+  // One world and one agent process per robot, all children of the orchestrator (summary.json lists every
+  // process it started), each gone and having exited 0. Counted afterwards, not while the run goes: a lockstep
+  // run of 60 simulated s can be over in a second, before an observer's DDS participant has even matched.
+  const auto summary_text = read_file(out + "/summary.json");
+  std::size_t worlds = 0;
+  std::set<std::string> agents;
+  const nlohmann::json summary = nlohmann::json::parse(summary_text);
+  for (const auto& process : summary["processes"]) {
+    const std::string name = process["name"].get<std::string>();
+    if (name == "world") {
+      ++worlds;
+    } else {
+      agents.insert(name);
+    }
+    EXPECT_EQ(process["exit"], "code 0") << name;
+    EXPECT_FALSE(process_exists(process["pid"].get<pid_t>())) << "orphan " << name;
+  }
+  EXPECT_EQ(worlds, 1u);
+  EXPECT_EQ(agents.size(), b.robots);
+  for (const auto& f : stale_shm(shm_before, process_pids(summary_text))) ADD_FAILURE() << "stale /dev/shm/" << f;
 
   run.summary = nlohmann::json::parse(read_file(out + "/summary.json"));
   run.metrics = read_metrics_csv(out + "/metrics.csv");

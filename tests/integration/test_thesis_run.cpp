@@ -16,7 +16,10 @@ TEST(ThesisRun, FootBotsFormALineAndEyeBotsOrbitOnACircle) {
   const auto shm_before = shm_files();
   const int domain = test_domain(1);
   StatusProbe probe(domain);
-  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--domain", std::to_string(domain)},
+  // 180 simulated s rather than the scenario's 60: its 600 lockstep ticks can be over in half a second, and the
+  // probe has to match the world while it runs.
+  SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--duration", "180", "--domain",
+                std::to_string(domain)},
                out + "/swarm.log");
 
   // While it runs: one world and eight agents, each its own process, children of the orchestrator.
@@ -38,7 +41,7 @@ TEST(ThesisRun, FootBotsFormALineAndEyeBotsOrbitOnACircle) {
   // The formation, judged from the trajectories themselves.
   const orchestrator::Trajectories t = orchestrator::read_poses_csv(out + "/poses.csv");
   ASSERT_EQ(t.by_robot.size(), 8u);
-  EXPECT_EQ(t.ticks.back(), 600u);  // 60 s at 10 ticks/s
+  EXPECT_EQ(t.ticks.back(), 1800u);  // 180 s at 10 ticks/s
   std::vector<Eigen::Vector2d> line;
   std::vector<Eigen::Vector3d> circle, circle_before;
   for (const auto& [id, rows] : t.by_robot) {
@@ -67,7 +70,7 @@ TEST(ThesisRun, FootBotsFormALineAndEyeBotsOrbitOnACircle) {
   const auto summary = nlohmann::json::parse(read_file(out + "/summary.json"));
   EXPECT_EQ(summary["mode"], "lockstep");
   EXPECT_EQ(summary["seed"], 124);
-  EXPECT_EQ(summary["ticks"], 600);
+  EXPECT_EQ(summary["ticks"], 1800);
   EXPECT_TRUE(summary["completed"].get<bool>());
   EXPECT_GT(summary["real_time_factor"].get<double>(), 1.0);
   EXPECT_EQ(summary["robots"].size(), 8u);
