@@ -1,7 +1,8 @@
 #pragma once
 // Child processes of the orchestrator: started with their output in a log file, tied to the orchestrator's
-// life (PR_SET_PDEATHSIG: if `swarm` is killed, even with SIGKILL, its children get SIGTERM and close their
-// DDS participants cleanly), reaped, and stopped with a grace period before SIGKILL.
+// life (PR_SET_PDEATHSIG: if `swarm` is killed, even with SIGKILL, its children get their stop signal, SIGTERM
+// unless their StopPolicy says otherwise, and close their DDS participants cleanly), reaped, and stopped with a
+// grace period before SIGKILL. A child inherits only stdin, stdout and stderr.
 #include <signal.h>
 #include <sys/types.h>
 

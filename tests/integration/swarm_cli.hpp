@@ -1,6 +1,7 @@
 #pragma once
 // Runs the real `swarm` binary as a child process for the integration tests, with its stderr captured.
 #include <dirent.h>
+#include <gtest/gtest.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 #include <poll.h>
 #include <sys/syscall.h>
@@ -222,6 +223,26 @@ inline std::vector<pid_t> process_pids(const std::string& summary_text) {
   std::vector<pid_t> out;
   const nlohmann::json summary = nlohmann::json::parse(summary_text);  // named: it must outlive the loop
   for (const auto& p : summary["processes"]) out.push_back(p["pid"].get<pid_t>());
+  return out;
+}
+
+// The processes of a finished run, from its summary.json ("processes": every child the orchestrator started),
+// each expected to have exited 0 and to be gone. Returns their pids by name ("world", "discovery", robot ids).
+inline std::map<std::string, pid_t> expect_clean_exits(const nlohmann::json& summary) {
+  std::map<std::string, pid_t> out;
+  for (const auto& process : summary["processes"]) {
+    const std::string name = process["name"].get<std::string>();
+    const pid_t pid = process["pid"].get<pid_t>();
+    EXPECT_EQ(process["exit"], "code 0") << name;
+    EXPECT_FALSE(process_exists(pid)) << "orphan " << name << " " << pid;
+    out[name] = pid;
+  }
+  return out;
+}
+
+inline std::vector<pid_t> pids_of(const std::map<std::string, pid_t>& processes) {
+  std::vector<pid_t> out;
+  for (const auto& [name, pid] : processes) out.push_back(pid);
   return out;
 }
 

@@ -9,7 +9,6 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <set>
 #include <sstream>
 
 #include "swarm_cli.hpp"
@@ -91,34 +90,21 @@ BehaviourRun run_behaviour(const Behaviour& b) {
   const int domain = test_domain(b.domain_offset);
   // Simple discovery whatever the size (`--discovery auto` would start a server above 16 robots; that path is
   // ThesisRun.WithADiscoveryServerEveryProcessLeavesCleanly's).
-  SwarmCli cli({"run", source("experiments/" + b.scenario), "--out", out, "--duration", std::to_string(b.duration),
-                "--domain", std::to_string(domain), "--discovery", "simple", "--quiet"},
-               out + "/swarm.log");
-  const CliResult result = cli.finish(std::chrono::seconds(300));
+  const CliResult result = run_swarm({"run", source("experiments/" + b.scenario), "--out", out, "--duration",
+                                      std::to_string(b.duration), "--domain", std::to_string(domain), "--discovery",
+                                      "simple", "--quiet"},
+                                     out + "/swarm.log");
   EXPECT_EQ(result.exit_code, 0) << result.output;
 
   // One world and one agent process per robot, all children of the orchestrator (summary.json lists every
   // process it started), each gone and having exited 0. Counted afterwards, not while the run goes: a lockstep
   // run of 60 simulated s can be over in a second, before an observer's DDS participant has even matched.
-  const auto summary_text = read_file(out + "/summary.json");
-  std::size_t worlds = 0;
-  std::set<std::string> agents;
-  const nlohmann::json summary = nlohmann::json::parse(summary_text);
-  for (const auto& process : summary["processes"]) {
-    const std::string name = process["name"].get<std::string>();
-    if (name == "world") {
-      ++worlds;
-    } else {
-      agents.insert(name);
-    }
-    EXPECT_EQ(process["exit"], "code 0") << name;
-    EXPECT_FALSE(process_exists(process["pid"].get<pid_t>())) << "orphan " << name;
-  }
-  EXPECT_EQ(worlds, 1u);
-  EXPECT_EQ(agents.size(), b.robots);
-  for (const auto& f : stale_shm(shm_before, process_pids(summary_text))) ADD_FAILURE() << "stale /dev/shm/" << f;
-
   run.summary = nlohmann::json::parse(read_file(out + "/summary.json"));
+  const auto processes = expect_clean_exits(run.summary);
+  EXPECT_EQ(processes.count("world"), 1u);
+  EXPECT_EQ(processes.size(), b.robots + 1);  // the world and one agent per robot, by name
+  for (const auto& f : stale_shm(shm_before, pids_of(processes))) ADD_FAILURE() << "stale /dev/shm/" << f;
+
   run.metrics = read_metrics_csv(out + "/metrics.csv");
   EXPECT_EQ(run.summary["mode"], "lockstep");
   EXPECT_TRUE(run.summary["completed"].get<bool>());

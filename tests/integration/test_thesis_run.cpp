@@ -127,15 +127,9 @@ TEST(ThesisRun, WithADiscoveryServerEveryProcessLeavesCleanly) {
   EXPECT_EQ(summary["discovery"], "server");
   EXPECT_EQ(summary["ticks"], 30);
   EXPECT_EQ(summary["stale_shm_removed"], 0) << read_file(out + "/swarm.log");
-  std::size_t servers = 0;
-  for (const auto& process : summary["processes"]) {
-    EXPECT_EQ(process["exit"], "code 0") << process["name"];
-    if (process["name"] == "discovery") ++servers;
-  }
-  EXPECT_EQ(servers, 1u);
-  for (const auto& f : stale_shm(shm_before, process_pids(read_file(out + "/summary.json")))) {
-    ADD_FAILURE() << "stale /dev/shm/" << f;
-  }
+  const auto processes = expect_clean_exits(summary);
+  EXPECT_EQ(processes.count("discovery"), 1u);
+  for (const auto& f : stale_shm(shm_before, pids_of(processes))) ADD_FAILURE() << "stale /dev/shm/" << f;
 }
 
 TEST(ThesisRun, LockstepRerunsAreByteIdenticalAndTheSeedMatters) {
