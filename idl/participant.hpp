@@ -15,6 +15,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -93,6 +94,13 @@ class Writer : private dds::DataWriterListener {
 
   bool write(const Msg& msg) { return writer_->write(const_cast<Msg*>(&msg)); }
   int matched() const { return matched_.load(); }
+  // Waits, at most `timeout`, until every matched reader has acknowledged what was written (reliable writers).
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+    const eprosima::fastrtps::Duration_t limit(static_cast<std::int32_t>(ns / 1000000000),
+                                               static_cast<std::uint32_t>(ns % 1000000000));
+    return writer_->wait_for_acknowledgments(limit) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {

@@ -217,6 +217,7 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
   bool world_lost = false;
   std::uint64_t answered = 0;
   std::optional<CommandMsg> last_command;  // the answer to last_tick
+  bool unheard_logged = false;
   while (!stop) {
     std::optional<SensorsMsg> sample = mailbox.take(std::chrono::milliseconds(100));
     if (!sample) {
@@ -233,9 +234,23 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
       world_lost = false;
       spdlog::info("{}: readings again at tick {}", options.robot_id, sample->tick());
     }
+    if (commands.matched() == 0) {
+      // Discovery matches each direction on its own: readings can come before this agent's command writer has
+      // found the world's reader, and an answer written then reaches nobody (volatile). Such readings are not
+      // stepped; a lockstep world writes an unanswered tick again (repair_readings in world_server.cpp).
+      if (!unheard_logged) {
+        unheard_logged = true;
+        spdlog::debug("{}: readings at tick {} before the world can hear this agent; not answered",
+                      options.robot_id, sample->tick());
+      }
+      continue;
+    }
     const bool was_contested = owner.contested();
     if (const auto winner = owner.lost_to(sample->owner())) {
       spdlog::error("another agent owns {} (pid {}); exiting", options.robot_id, *winner);
+      // It answered at least one tick while contesting: let the world hear that answer (and so report this
+      // agent as a second writer) before the writer goes away.
+      commands.wait_for_acknowledgments(std::chrono::seconds(1));
       return kExitAnotherAgentOwnsRobot;
     }
     if (owner.contested() && !was_contested) {
