@@ -248,8 +248,9 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
     const bool was_contested = owner.contested();
     if (const auto winner = owner.lost_to(sample->owner())) {
       spdlog::error("another agent owns {} (pid {}); exiting", options.robot_id, *winner);
-      // It answered at least one tick while contesting: let the world hear that answer (and so report this
-      // agent as a second writer) before the writer goes away.
+      // It answered at least one tick while contesting, with its writer matched, so the world heard it and
+      // reports a second writer. Under SWARM_DELIVERY=reliable, the answer may still be waiting for a repair:
+      // let it be acknowledged before the writer goes away (best effort returns at once).
       commands.wait_for_acknowledgments(std::chrono::seconds(1));
       return kExitAnotherAgentOwnsRobot;
     }
