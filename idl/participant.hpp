@@ -47,6 +47,10 @@ int default_domain();
 // aborts that peer (docs/robustness.md). Unset or "shm": shared memory and data-sharing, the fast default.
 bool udp_only_from_environment();
 
+// SWARM_SHM_TRANSPORT=on gives participants Fast DDS' built-in transports (shared memory and UDPv4) instead of
+// UDPv4 alone; data-sharing carries readings and commands either way (participant.cpp says why). For comparison.
+bool shm_transport_from_environment();
+
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& options);

@@ -1,2 +1,3 @@
 swarm_add_test(test_shm_cleanup SOURCES test_shm_cleanup.cpp LIBS swarm_wire)
 swarm_add_test(test_fastdds_thread_id SOURCES test_fastdds_thread_id.cpp LIBS swarm_wire)
+swarm_add_test(test_participant_transports SOURCES test_participant_transports.cpp LIBS swarm_wire)
