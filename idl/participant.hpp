@@ -84,12 +84,13 @@ class Participant {
   std::map<std::string, dds::Topic*> topics_;
 };
 
-// A writer that counts its matched readers.
+// A writer that counts its matched readers, and calls `on_matched` (on a Fast DDS thread) when that count changes.
 template <class Msg, class PubSubType>
 class Writer : private dds::DataWriterListener {
  public:
-  Writer(Participant& participant, const std::string& topic_name, const dds::DataWriterQos& qos)
-      : participant_(participant) {
+  Writer(Participant& participant, const std::string& topic_name, const dds::DataWriterQos& qos,
+         std::function<void(int)> on_matched = {})
+      : participant_(participant), on_matched_(std::move(on_matched)) {
     writer_ = participant.create_writer(participant.topic<PubSubType>(topic_name), qos, this);
   }
   ~Writer() override { participant_.delete_writer(writer_); }
@@ -109,9 +110,11 @@ class Writer : private dds::DataWriterListener {
  private:
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
     matched_ = status.current_count;
+    if (on_matched_) on_matched_(status.current_count);
   }
 
   Participant& participant_;
+  std::function<void(int)> on_matched_;
   dds::DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
 };

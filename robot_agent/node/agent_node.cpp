@@ -32,10 +32,19 @@ class Mailbox {
     }
     ready_.notify_one();
   }
+  // Ends the current or next take() early, with or without a sample.
+  void wake() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      woken_ = true;
+    }
+    ready_.notify_one();
+  }
   // Waits up to `timeout` for a sample; the control loop also needs to wake to see a stop request.
   std::optional<Sample> take(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    ready_.wait_for(lock, timeout, [this] { return latest_.has_value(); });
+    ready_.wait_for(lock, timeout, [this] { return latest_.has_value() || woken_; });
+    woken_ = false;
     std::optional<Sample> out;
     out.swap(latest_);
     return out;
@@ -45,6 +54,7 @@ class Mailbox {
   std::mutex mutex_;
   std::condition_variable ready_;
   std::optional<Sample> latest_;
+  bool woken_ = false;
 };
 
 std::vector<RabReading> to_readings(const std::vector<msg::RabPacket>& packets) {
@@ -203,8 +213,10 @@ template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandTy
 int control_loop(const AgentOptions& options, Controller& controller, const std::atomic<bool>& stop) {
   wire::Participant participant(wire::ParticipantOptions{options.domain, "swarm_agent_" + options.robot_id});
   Mailbox<SensorsMsg> mailbox;
+  // A reading taken before the world could hear this agent is answered once it can (below).
   wire::Writer<CommandMsg, CommandType> commands(participant, wire::command_topic(options.robot_id),
-                                                 wire::command_writer_qos());
+                                                 wire::command_writer_qos(),
+                                                 [&mailbox](int matched) { if (matched > 0) mailbox.wake(); });
   wire::Reader<SensorsMsg, SensorsType> sensors(participant, wire::sensors_topic(options.robot_id),
                                                 wire::sensors_reader_qos(),
                                                 [&mailbox](const SensorsMsg& sample) { mailbox.put(sample); });
@@ -217,9 +229,10 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
   bool world_lost = false;
   std::uint64_t answered = 0;
   std::optional<CommandMsg> last_command;  // the answer to last_tick
-  bool unheard_logged = false;
+  std::optional<SensorsMsg> unheard;  // the newest reading that came before the world could hear this agent
   while (!stop) {
     std::optional<SensorsMsg> sample = mailbox.take(std::chrono::milliseconds(100));
+    if (!sample && unheard && commands.matched() > 0) sample.swap(unheard);
     if (!sample) {
       if (last_tick && !world_lost &&
           std::chrono::duration<double>(Clock::now() - last_reading).count() > options.world_timeout) {
@@ -236,15 +249,17 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
     }
     if (commands.matched() == 0) {
       // Discovery matches each direction on its own: readings can come before this agent's command writer has
-      // found the world's reader, and an answer written then reaches nobody (volatile). Such readings are not
-      // stepped; a lockstep world writes an unanswered tick again (repair_readings in world_server.cpp).
-      if (!unheard_logged) {
-        unheard_logged = true;
-        spdlog::debug("{}: readings at tick {} before the world can hear this agent; not answered",
+      // found the world's reader, and an answer written then would reach nobody (volatile). The newest such
+      // reading is kept and answered as soon as the writer matches (the writer's callback wakes the mailbox);
+      // a lockstep world would otherwise write it again after 250 ms (repair_readings in world_server.cpp).
+      if (!unheard) {
+        spdlog::debug("{}: readings at tick {} before the world can hear this agent; answered once it can",
                       options.robot_id, sample->tick());
       }
+      unheard = std::move(sample);
       continue;
     }
+    unheard.reset();
     const bool was_contested = owner.contested();
     if (const auto winner = owner.lost_to(sample->owner())) {
       spdlog::error("another agent owns {} (pid {}); exiting", options.robot_id, *winner);

@@ -688,7 +688,7 @@ class Server {
     const auto started = Clock::now();
     const Clock::time_point deadline =
         started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(allowed));
-    Clock::duration repair_after = first_tick ? Clock::duration(kStartupResendPeriod) : first_repair_delay();
+    Clock::duration repair_after = first_tick ? Clock::duration(kMinRepairDelay) : first_repair_delay();
     auto next_repair = started + repair_after;
     std::unique_lock<std::mutex> lock(barrier_.mutex);
     while (!stop && barrier_.answered < responsive_count()) {
@@ -726,8 +726,10 @@ class Server {
   // and 9), the readings are written again to every agent that owes an answer; an agent that already answered
   // writes the same answer again (robot_agent/node/agent_node.cpp), and that write is seen. The first repair
   // waits twice the previous tick's wall time (at least kMinRepairDelay), so that agents that are merely slow on a
-  // loaded host are not written to twice; later ones back off, doubling up to kStartupResendPeriod, which tick 0
-  // uses from the start. Step loop, no lock held.
+  // loaded host are not written to twice; later ones back off, doubling up to kStartupResendPeriod. Tick 0 has no
+  // previous tick: its first repair waits kMinRepairDelay. It is the tick that most often needs one (in 3 of 6
+  // runs of the thesis here, an agent's reader had not matched the world's writer when tick 0 was written, and
+  // tick 0 waited for the repair: 250 ms when tick 0 began at that period). Step loop, no lock held.
   static constexpr std::chrono::milliseconds kStartupResendPeriod{250};
   static constexpr std::chrono::milliseconds kMinRepairDelay{20};
   Clock::duration first_repair_delay() const {
