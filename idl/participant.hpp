@@ -44,7 +44,8 @@ int default_domain();
 // SWARM_TRANSPORT=udp makes every participant of the process UDP only, with data-sharing off on all its writers
 // and readers: no shared memory at all (`swarm run --transport udp` sets it for a whole run). Slower, but a
 // process frozen (SIGSTOP) while it holds a shared-memory lock cannot time out a peer's Fast DDS thread, which
-// aborts that peer (docs/robustness.md). Unset or "shm": shared memory and data-sharing, the fast default.
+// aborts that peer (docs/robustness.md). Unset or "shm": data-sharing for readings and commands and UDPv4 for the
+// rest, the fast default.
 bool udp_only_from_environment();
 
 // SWARM_SHM_TRANSPORT=on gives participants Fast DDS' built-in transports (shared memory and UDPv4) instead of

@@ -83,7 +83,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--discovery", run.discovery,
                       "DDS discovery: simple, server (a Fast DDS discovery server) or auto (server above 16 robots)")
       ->check(CLI::IsMember({"simple", "server", "auto"}));
-  run_cmd->add_option("--transport", run.transport, "DDS transport: shm (default: data-sharing for readings and commands, UDPv4 for discovery) or udp (no shared memory)")
+  run_cmd->add_option("--transport", run.transport,
+                      "DDS transport: shm (default: data-sharing for readings and commands, UDPv4 for the rest) or "
+                      "udp (no shared memory)")
       ->check(CLI::IsMember({"shm", "udp"}));
   run_cmd->add_flag("--quiet", quiet, "no progress line");
   run_cmd->add_flag("--report", run.report, "after the run, draw its plots as `swarm report DIR` does");

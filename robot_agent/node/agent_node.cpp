@@ -250,8 +250,8 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
     if (commands.matched() == 0) {
       // Discovery matches each direction on its own: readings can come before this agent's command writer has
       // found the world's reader, and an answer written then would reach nobody (volatile). The newest such
-      // reading is kept and answered as soon as the writer matches (the writer's callback wakes the mailbox);
-      // a lockstep world would otherwise write it again after 250 ms (repair_readings in world_server.cpp).
+      // reading is kept and answered as soon as the writer matches (the writer's callback wakes the mailbox),
+      // rather than when a lockstep world writes it again (repair_readings in world_server.cpp).
       if (!unheard) {
         spdlog::debug("{}: readings at tick {} before the world can hear this agent; answered once it can",
                       options.robot_id, sample->tick());

@@ -727,9 +727,10 @@ class Server {
   // writes the same answer again (robot_agent/node/agent_node.cpp), and that write is seen. The first repair
   // waits twice the previous tick's wall time (at least kMinRepairDelay), so that agents that are merely slow on a
   // loaded host are not written to twice; later ones back off, doubling up to kStartupResendPeriod. Tick 0 has no
-  // previous tick: its first repair waits kMinRepairDelay. It is the tick that most often needs one (in 3 of 6
-  // runs of the thesis here, an agent's reader had not matched the world's writer when tick 0 was written, and
-  // tick 0 waited for the repair: 250 ms when tick 0 began at that period). Step loop, no lock held.
+  // previous tick: its first repair waits kMinRepairDelay. It is the tick that most often needs one: in 3 of 6
+  // runs of the thesis here an agent did not answer tick 0's first write, although agents answer as soon as their
+  // command writer matches, so its reader must have matched the world's writer only after that write; tick 0
+  // then waited 250 ms, when its repairs began at that period. Step loop, no lock held.
   static constexpr std::chrono::milliseconds kStartupResendPeriod{250};
   static constexpr std::chrono::milliseconds kMinRepairDelay{20};
   Clock::duration first_repair_delay() const {
