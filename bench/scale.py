@@ -192,6 +192,11 @@ class Sample:
         self.shm_mb = max(self.shm_mb, shm_used_mb() - shm_base)
 
     @staticmethod
+    def mean(values):
+        values = list(values)
+        return sum(values) / max(1, len(values))
+
+    @staticmethod
     def column(rows, i, how):
         return how(r[i] for r in rows) if rows else float("nan")
 
@@ -335,10 +340,10 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
         # Of the machine's CPU time over the ticks, the share the hypervisor gave to other guests: a run with a
         # few % of it is not comparable with a quiet one.
         "steal_pct": round(100.0 * span[5] / (os.cpu_count() * (t1 - t0)), 1) if span else float("nan"),
-        "agent_rss_mb": round(Sample.column(sample.agent, 0, lambda v: sum(v) / max(1, len(sample.agent))), 1),
+        "agent_rss_mb": round(Sample.column(sample.agent, 0, Sample.mean), 1),
         "agent_rss_max_mb": round(Sample.column(sample.agent, 0, max), 1),
-        "agent_pss_mb": round(Sample.column(sample.agent_split, 0, lambda v: sum(v) / max(1, len(sample.agent_split))), 1),
-        "agent_private_mb": round(Sample.column(sample.agent_split, 1, lambda v: sum(v) / max(1, len(sample.agent_split))), 1),
+        "agent_pss_mb": round(Sample.column(sample.agent_split, 0, Sample.mean), 1),
+        "agent_private_mb": round(Sample.column(sample.agent_split, 1, Sample.mean), 1),
         "agent_threads": Sample.column(sample.agent, 1, max),
         "agent_fds": Sample.column(sample.agent, 2, max),
         "world_rss_mb": round(Sample.column(sample.world, 0, max), 1),

@@ -102,9 +102,7 @@ class Writer : private dds::DataWriterListener {
   int matched() const { return matched_.load(); }
   // Waits, at most `timeout`, until every matched reader has acknowledged what was written (reliable writers).
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
-    const eprosima::fastrtps::Duration_t limit(static_cast<std::int32_t>(ns / 1000000000),
-                                               static_cast<std::uint32_t>(ns % 1000000000));
+    const eprosima::fastrtps::Duration_t limit(std::chrono::duration<long double>(timeout).count());
     return writer_->wait_for_acknowledgments(limit) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 

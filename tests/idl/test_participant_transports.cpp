@@ -8,11 +8,11 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <optional>
 #include <string>
 
 #include "idl/qos.hpp"
 #include "idl/topics.hpp"
+#include "../scoped_env.hpp"
 
 namespace swarm::wire {
 namespace {
@@ -29,24 +29,7 @@ int mapped(const std::string& prefix) {
   return n;
 }
 
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    ::setenv(name, value, 1);
-  }
-  ~ScopedEnv() {
-    if (old_) {
-      ::setenv(name_, old_->c_str(), 1);
-    } else {
-      ::unsetenv(name_);
-    }
-  }
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
+using testing::ScopedEnv;
 
 int domain() { return 150 + static_cast<int>(::getpid() % 50); }
 

@@ -22,6 +22,7 @@
 #include "orchestrator/process.hpp"
 #include "orchestrator/trajectory.hpp"
 #include "robot_agent/node/agent_node.hpp"
+#include "../scoped_env.hpp"
 #include "swarm_cli.hpp"
 
 namespace swarm::testing {
@@ -181,10 +182,7 @@ bool wait_for_shm_cleanup(pid_t pid, std::chrono::seconds timeout) {
 // agents stepped inside the DDS listener, i.e. wrote commands faster). This test is about ownership, which that
 // defect would only make flaky; `Faults.*` kills agents over shared memory.
 TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
-  struct UdpForThisTest {
-    UdpForThisTest() { ::setenv("SWARM_TRANSPORT", "udp", 1); }  // for the replacement, started by the test
-    ~UdpForThisTest() { ::unsetenv("SWARM_TRANSPORT"); }
-  } udp;
+  const ScopedEnv udp("SWARM_TRANSPORT", "udp");  // for the replacement, started by the test
   const std::string out = fresh_dir("takeover");
   const auto shm_before = shm_files();
   const int domain = test_domain(2);

@@ -12,6 +12,7 @@
 #include "orchestrator/process.hpp"
 #include "orchestrator/run.hpp"
 #include "scenario/scenario.hpp"
+#include "../scoped_env.hpp"
 #include "swarm_cli.hpp"
 
 namespace swarm::testing {
@@ -27,7 +28,7 @@ TEST(WorldRestart, AgentsOutliveAKilledWorldAndDriveItsReplacement) {
   // world holds a Fast DDS shared-memory lock it shares with an agent, and that agent's Fast DDS thread then aborts
   // on the lock's timeout (seen once in a clean-clone .ci/run; docs/robustness.md, "the world is SIGKILLed"). This test is about the
   // agents' side of a lost world, which that defect of the shared-memory transport would only make flaky.
-  ::setenv("SWARM_TRANSPORT", "udp", 1);
+  const ScopedEnv udp("SWARM_TRANSPORT", "udp");
   const std::string out = fresh_dir("world_restart");
   const auto shm_before = shm_files();
   const int domain = test_domain(37);
