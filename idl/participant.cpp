@@ -20,13 +20,23 @@ bool shm_transport_from_environment() {
   return env != nullptr && std::string(env) == "on";
 }
 
-bool udp_only_from_environment() {
+std::optional<Transport> transport_from_string(const std::string& name) {
+  if (name == "udp") return Transport::Udp;
+  if (name == "datasharing" || name == "shm") return Transport::DataSharing;
+  return std::nullopt;
+}
+
+const char* to_string(Transport transport) { return transport == Transport::Udp ? "udp" : "datasharing"; }
+
+Transport transport_from_environment() {
   const char* env = std::getenv("SWARM_TRANSPORT");
-  return env != nullptr && std::string(env) == "udp";
+  if (env == nullptr || *env == '\0') return Transport::Udp;
+  if (auto transport = transport_from_string(env)) return *transport;
+  throw WireError(std::string("SWARM_TRANSPORT='") + env + "' (allowed: udp, datasharing)");
 }
 
 Participant::Participant(const ParticipantOptions& options)
-    : udp_only_(options.udp_only || udp_only_from_environment()) {
+    : udp_only_(options.udp_only || transport_from_environment() == Transport::Udp) {
   cache_fastdds_thread_ids();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
@@ -45,15 +55,15 @@ Participant::Participant(const ParticipantOptions& options)
   // when a send finds them all taken, so no send ever waits for a buffer.
   qos.allocation().send_buffers.preallocated_number = 4;
   qos.allocation().send_buffers.dynamic = true;
-  // Transports. On one host, readings and commands go through data-sharing (the reader takes the sample from
-  // the writer's own segment; no transport is involved), so the built-in shared-memory transport would carry
-  // only discovery and the acknowledgements around it. Over UDPv4 loopback instead, measured at 400 agents
-  // (bench/RESULTS.md, 2026-12-17): start-up 15-17 s instead of 38-45 s (the discovery server's shared-memory
-  // segment and port queues overflow in the announcement storm), lockstep ticks/s the same or better, agents
-  // 1.1-1.4 MB smaller (no 512 KB segment of their own fully resident, no peers' segments and ports mapped), 3
-  // fewer threads each, the world 45 MB smaller. It also leaves no port segment for a killed or frozen process
-  // to hold locked (docs/robustness.md). SWARM_SHM_TRANSPORT=on brings the built-in transports back, for
-  // comparison. udp_only also turns data-sharing off (create_writer, create_reader).
+  // Transports. UDPv4 alone, for every participant, in both modes of SWARM_TRANSPORT:
+  // - under Udp (the default) it carries everything, and no process maps any memory another one locks
+  //   (participant.hpp says why that matters; docs/robustness.md has the measurements);
+  // - under DataSharing, readings and commands go through data-sharing (the reader takes the sample from the
+  //   writer's own segment; no transport is involved), so the built-in shared-memory transport would carry only
+  //   discovery. Over UDPv4 loopback instead, measured at 400 agents (bench/RESULTS.md, 2026-12-17): start-up
+  //   15-17 s instead of 38-45 s, agents 1.1-1.4 MB smaller, 3 fewer threads each, the world 45 MB smaller.
+  //   SWARM_SHM_TRANSPORT=on brings the built-in transports back, for comparison.
+  // udp_only also turns data-sharing off (create_writer, create_reader).
   if (udp_only_ || !shm_transport_from_environment()) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());

@@ -19,6 +19,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -33,23 +34,33 @@ struct WireError : std::runtime_error {
 struct ParticipantOptions {
   int domain = 0;
   std::string name = "swarm";
-  // UDP only, no shared memory: for observers (the orchestrator, test probes) that may be killed without a
-  // chance to clean up, so they never own a /dev/shm segment.
+  // UDP only, no shared memory, whatever SWARM_TRANSPORT says: for observers (the orchestrator, test probes)
+  // that may be killed without a chance to clean up, so they never own a /dev/shm segment.
   bool udp_only = false;
 };
 
 // Domain id used when neither a command-line flag nor SWARM_DOMAIN says otherwise.
 int default_domain();
 
-// SWARM_TRANSPORT=udp makes every participant of the process UDP only, with data-sharing off on all its writers
-// and readers: no shared memory at all (`swarm run --transport udp` sets it for a whole run). Slower, but a
-// process frozen (SIGSTOP) while it holds a shared-memory lock cannot time out a peer's Fast DDS thread, which
-// aborts that peer (docs/robustness.md). Unset or "shm": data-sharing for readings and commands and UDPv4 for the
-// rest, the fast default.
-bool udp_only_from_environment();
+// How world <-> agent samples travel, for every participant of a process (`swarm run --transport`, which sets
+// SWARM_TRANSPORT for the whole run; docs/wire.md, "Participants"):
+// - Udp (the default, SWARM_TRANSPORT unset or "udp"): UDPv4 only, data-sharing off on every writer and reader.
+//   No process shares memory with another, so no process can hold a lock another one waits on: an agent frozen
+//   (SIGSTOP), starved or killed at any moment costs its own robot and nothing else (docs/robustness.md).
+// - DataSharing ("datasharing", or its old name "shm"): readings and commands through Fast DDS data-sharing
+//   segments, UDPv4 for the rest. Faster per sample, but UNSAFE: Fast DDS 2.9 puts an interprocess mutex of each
+//   reader into a segment the writer also locks, with a 1 s timeout thrown in threads nothing can catch, so a
+//   peer frozen inside that critical section for more than 1 s aborts the world (or an agent). Opt-in only.
+enum class Transport { Udp, DataSharing };
 
-// SWARM_SHM_TRANSPORT=on gives participants Fast DDS' built-in transports (shared memory and UDPv4) instead of
-// UDPv4 alone; data-sharing carries readings and commands either way (participant.cpp says why). For comparison.
+// The transport SWARM_TRANSPORT names; throws WireError for a value it does not know.
+Transport transport_from_environment();
+const char* to_string(Transport transport);
+// "udp" -> Udp, "datasharing" or "shm" -> DataSharing; nullopt otherwise.
+std::optional<Transport> transport_from_string(const std::string& name);
+
+// SWARM_SHM_TRANSPORT=on gives DataSharing participants Fast DDS' built-in transports (shared memory and UDPv4)
+// instead of UDPv4 alone (participant.cpp says why not), for comparison. Ignored under Udp.
 bool shm_transport_from_environment();
 
 class Participant {

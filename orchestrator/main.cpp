@@ -84,9 +84,11 @@ int main(int argc, char** argv) {
                       "DDS discovery: simple, server (a Fast DDS discovery server) or auto (server above 16 robots)")
       ->check(CLI::IsMember({"simple", "server", "auto"}));
   run_cmd->add_option("--transport", run.transport,
-                      "DDS transport: shm (default: data-sharing for readings and commands, UDPv4 for the rest) or "
-                      "udp (no shared memory)")
-      ->check(CLI::IsMember({"shm", "udp"}));
+                      "DDS transport of every process: udp (default: UDPv4 only, no shared memory, so no agent "
+                      "can stall or abort the world) or datasharing (UNSAFE, opt-in: readings and commands through "
+                      "Fast DDS data-sharing segments, faster, but an agent frozen for over 1 s inside one of their "
+                      "locks aborts the world; 'shm' is its old name)")
+      ->check(CLI::IsMember({"udp", "datasharing", "shm"}));
   run_cmd->add_flag("--quiet", quiet, "no progress line");
   run_cmd->add_flag("--report", run.report, "after the run, draw its plots as `swarm report DIR` does");
 

@@ -206,11 +206,17 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   spdlog::info("{}: {} robots, {} mode, {} s, seed {}, DDS domain {}", options.scenario_path,
                scenario.robots.size(), mode, duration, seed, domain);
 
-  if (options.transport == "udp") {
-    ::setenv("SWARM_TRANSPORT", "udp", 1);  // inherited by the world and every agent (idl/participant.hpp)
-  } else if (options.transport != "shm") {
-    std::cerr << "swarm: error: --transport '" << options.transport << "' (allowed: shm, udp)\n";
+  const std::optional<wire::Transport> transport = wire::transport_from_string(options.transport);
+  if (!transport) {
+    std::cerr << "swarm: error: --transport '" << options.transport << "' (allowed: udp, datasharing)\n";
     return 2;
+  }
+  // Set even for the default, so that a SWARM_TRANSPORT in the user's shell cannot give the run's processes
+  // another transport than the one summary.json reports; inherited by the world and every agent.
+  ::setenv("SWARM_TRANSPORT", wire::to_string(*transport), 1);
+  if (*transport == wire::Transport::DataSharing) {
+    spdlog::warn("--transport datasharing: an agent frozen for over 1 s inside a Fast DDS data-sharing lock aborts "
+                 "the world (docs/robustness.md)");
   }
   ProcessGroup processes;
   if (!discovery_server.empty()) {
@@ -359,7 +365,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list, timeline);
   summary["domain"] = domain;
   summary["discovery"] = discovery;
-  summary["transport"] = options.transport;
+  summary["transport"] = wire::to_string(*transport);
   // Fast DDS files in /dev/shm that no live process held once everything had stopped, removed here: 0 when
   // every participant (the discovery server's too) closed cleanly.
   summary["stale_shm_removed"] = cleanup.removed.size() + orphans.removed.size();

@@ -27,9 +27,9 @@ struct RunOptions {
   // ROS_DISCOVERY_SERVER; the server only introduces participants that share a topic), or "auto": server above
   // kAutoDiscoveryServerRobots robots, where simple discovery's start-up storm starves a 2-core host.
   std::string discovery = "auto";
-  // DDS transport of the run's processes: "shm" (shared memory and data-sharing, the default) or "udp" (no shared
-  // memory; survives agents frozen for long, slower; SWARM_TRANSPORT in idl/participant.hpp).
-  std::string transport = "shm";
+  // DDS transport of the run's processes (SWARM_TRANSPORT, idl/participant.hpp): "udp" (the default: no shared
+  // memory, nothing an agent does can stall the world) or "datasharing" ("shm": faster, unsafe, opt-in).
+  std::string transport = "udp";
 };
 
 constexpr std::size_t kAutoDiscoveryServerRobots = 16;

@@ -1,6 +1,7 @@
-// What a participant maps in /dev/shm (idl/participant.cpp, docs/wire.md "Participants"): by default no
-// shared-memory transport segment or port, and a data-sharing segment for each writer; with
-// SWARM_SHM_TRANSPORT=on the built-in shared-memory transport is back; with SWARM_TRANSPORT=udp nothing at all.
+// What a participant maps in /dev/shm (idl/participant.cpp, docs/wire.md "Participants"): by default, and with
+// SWARM_TRANSPORT=udp, nothing at all; with SWARM_TRANSPORT=datasharing no shared-memory transport segment or port
+// but a data-sharing segment for each writer; with SWARM_SHM_TRANSPORT=on as well, the built-in shared-memory
+// transport is back.
 #include "idl/participant.hpp"
 
 #include <gtest/gtest.h>
@@ -47,20 +48,13 @@ Mapped with_a_command_writer() {
   return {mapped("fastrtps_"), mapped("fast_datasharing_")};
 }
 
-TEST(ParticipantTransports, DefaultIsUdpForDiscoveryAndDataSharingForTheData) {
+TEST(ParticipantTransports, DefaultMapsNothingInDevShm) {
   ASSERT_EQ(std::getenv("SWARM_SHM_TRANSPORT"), nullptr);
   ASSERT_EQ(std::getenv("SWARM_TRANSPORT"), nullptr);
+  EXPECT_EQ(transport_from_environment(), Transport::Udp);
   const Mapped m = with_a_command_writer();
   EXPECT_EQ(m.transport, 0);
-  EXPECT_GE(m.datasharing, 1);
-  EXPECT_EQ(mapped("fast_datasharing_"), 0);  // the writer's segment went with it
-}
-
-TEST(ParticipantTransports, ShmTransportOnBringsTheBuiltInSharedMemoryTransportBack) {
-  ScopedEnv on("SWARM_SHM_TRANSPORT", "on");
-  const Mapped m = with_a_command_writer();
-  EXPECT_GE(m.transport, 1);
-  EXPECT_GE(m.datasharing, 1);
+  EXPECT_EQ(m.datasharing, 0);
 }
 
 TEST(ParticipantTransports, UdpMapsNothingInDevShm) {
@@ -68,6 +62,34 @@ TEST(ParticipantTransports, UdpMapsNothingInDevShm) {
   const Mapped m = with_a_command_writer();
   EXPECT_EQ(m.transport, 0);
   EXPECT_EQ(m.datasharing, 0);
+}
+
+TEST(ParticipantTransports, DataSharingIsOptInAndLeavesDiscoveryOnUdp) {
+  for (const char* name : {"datasharing", "shm"}) {
+    ScopedEnv on("SWARM_TRANSPORT", name);
+    const Mapped m = with_a_command_writer();
+    EXPECT_EQ(m.transport, 0) << name;
+    EXPECT_GE(m.datasharing, 1) << name;
+    EXPECT_EQ(mapped("fast_datasharing_"), 0) << name;  // the writer's segment went with it
+  }
+}
+
+TEST(ParticipantTransports, ShmTransportOnBringsTheBuiltInSharedMemoryTransportBack) {
+  ScopedEnv datasharing("SWARM_TRANSPORT", "datasharing");
+  ScopedEnv on("SWARM_SHM_TRANSPORT", "on");
+  const Mapped m = with_a_command_writer();
+  EXPECT_GE(m.transport, 1);
+  EXPECT_GE(m.datasharing, 1);
+}
+
+TEST(ParticipantTransports, AnUnknownTransportIsAnErrorNamingTheAllowedOnes) {
+  ScopedEnv bad("SWARM_TRANSPORT", "carrier-pigeon");
+  try {
+    transport_from_environment();
+    FAIL() << "no error";
+  } catch (const WireError& e) {
+    EXPECT_EQ(std::string(e.what()), "SWARM_TRANSPORT='carrier-pigeon' (allowed: udp, datasharing)");
+  }
 }
 
 }  // namespace
