@@ -269,14 +269,14 @@ class Counters:
         return [y - x for x, y in zip(v0, v1)]
 
 
-def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=900, spread=0.0):
+def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=900, spread=0.0, transport="udp"):
     scenario = os.path.join(work, f"scale_{n}_{mode}.argos")
     with open(scenario, "w") as f:
         f.write(scenario_xml(n, seconds, mode, seed, spread if mode == "realtime" else 0.0))
     out = os.path.join(work, f"out_{n}_{mode}_{discovery}")
     shutil.rmtree(out, ignore_errors=True)
     argv = [os.path.join(bin_dir, "swarm"), "run", scenario, "--out", out, "--quiet", "--startup-timeout",
-            str(startup_timeout), "--discovery", discovery]
+            str(startup_timeout), "--discovery", discovery, "--transport", transport]
     shm_base = shm_used_mb()
     launched = time.time()
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -320,7 +320,7 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
     tw = timing.get("tick_wall_ms", {})
     missed = summary["messages"]["missed_commands"]
     row = {
-        "agents": n, "mode": mode, "discovery": discovery,
+        "agents": n, "mode": mode, "discovery": discovery, "transport": transport,
         "reading_spread": timing.get("reading_spread", 0.0), "ticks": summary["ticks"],
         "wall_s": round(summary["wall_time"], 3), "rtf": round(summary["real_time_factor"], 3),
         "ticks_per_s": round(summary["ticks"] / summary["wall_time"], 1) if summary["wall_time"] > 0 else 0,
@@ -353,7 +353,7 @@ def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=9
     return row
 
 
-COLUMNS = ["agents", "mode", "discovery", "reading_spread", "ticks", "wall_s", "rtf", "ticks_per_s", "startup_s", "tick_p50_ms",
+COLUMNS = ["agents", "mode", "discovery", "transport", "reading_spread", "ticks", "wall_s", "rtf", "ticks_per_s", "startup_s", "tick_p50_ms",
            "tick_p99_ms", "rtt_p50_ms", "rtt_p99_ms", "rtt_max_ms", "missed_pct", "world_step_ms", "publish_ms",
            "wait_ms", "cpu_world_ms", "cpu_agent_us", "cpu_total_ms", "busy_pct", "steal_pct", "ctx_switches_per_tick",
            "agent_rss_mb", "agent_rss_max_mb", "agent_pss_mb", "agent_private_mb", "agent_threads", "agent_fds",
@@ -407,6 +407,9 @@ def main():
     parser.add_argument("--reading-spread", default="0.8",
                         help="comma-separated shares of the tick the world spreads the readings over in the realtime "
                              "runs (<time reading_spread>; 0 = every agent woken at the tick's start), one run each")
+    parser.add_argument("--transport", default="udp",
+                        help="udp (the default of swarm run), datasharing (its unsafe opt-in) or both, comma-separated: "
+                             "every run once per transport, for an A/B in one sitting")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench", "results"), help="results directory")
     parser.add_argument("--bin-dir", help="use these binaries as they are (no Release build; for trying the harness)")
@@ -428,14 +431,17 @@ def main():
             for mode in args.modes.split(","):
                 spreads = [float(v) for v in args.reading_spread.split(",")] if mode == "realtime" else [0.0]
                 for n in (int(v) for v in args.agents.split(",")):
-                    for spread in spreads:
+                    # Transports innermost, so that an A/B compares runs made minutes apart on the same host.
+                    for spread, transport in ((s, t) for s in spreads for t in args.transport.split(",")):
                         seconds = args.lockstep_ticks / 10.0 if mode == "lockstep" else args.realtime_seconds
                         t0 = time.monotonic()
-                        row = run_once(bin_dir, n, mode, seconds, discovery, args.seed, work, spread=spread)
+                        row = run_once(bin_dir, n, mode, seconds, discovery, args.seed, work, spread=spread,
+                                       transport=transport)
                         if row:
                             rows.append(row)
                             label = f"{mode}" + (f" spread {spread:g}" if mode == "realtime" else "")
-                            print(f"  {n:4d} agents  {label:19s}  {discovery:6s} discovery: x{row['rtf']:.2f} real "
+                            print(f"  {n:4d} agents  {label:19s}  {discovery:6s} discovery  {transport:11s}: "
+                                  f"x{row['rtf']:.2f} real "
                                   f"time, start-up {row['startup_s']} s, missed {row['missed_pct']} %, round trip "
                                   f"p99 {row['rtt_p99_ms']} ms, agent {row['agent_rss_mb']} MB "
                                   f"({time.monotonic() - t0:.0f} s)", flush=True)
