@@ -66,7 +66,9 @@ Participant::Participant(const ParticipantOptions& options)
   // udp_only also turns data-sharing off (create_writer, create_reader).
   if (udp_only_ || !shm_transport_from_environment()) {
     qos.transport().use_builtin_transports = false;
-    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->receiveBufferSize = options.receive_buffer_bytes;
+    qos.transport().user_transports.push_back(udp);
   }
   participant_ = factory->create_participant(options.domain, qos);
   if (participant_ == nullptr) {

@@ -37,6 +37,10 @@ struct ParticipantOptions {
   // UDP only, no shared memory, whatever SWARM_TRANSPORT says: for observers (the orchestrator, test probes)
   // that may be killed without a chance to clean up, so they never own a /dev/shm segment.
   bool udp_only = false;
+  // SO_RCVBUF of the participant's UDP sockets, 0 for the system default (net.core.rmem_default, 208 KB on Debian).
+  // The kernel caps it at net.core.rmem_max. For the world, which takes every agent's command of a tick in one
+  // burst on one socket: a datagram that does not fit is dropped and must be repaired.
+  std::uint32_t receive_buffer_bytes = 0;
 };
 
 // Domain id used when neither a command-line flag nor SWARM_DOMAIN says otherwise.

@@ -53,6 +53,16 @@ double epoch_seconds() {
 
 bool finite(double v) { return std::isfinite(v); }
 
+// Over UDP (the default transport) every agent's answer to a tick reaches the world's one unicast socket in the
+// same millisecond or two; a datagram that finds the socket's buffer full is dropped, and costs a repair in lockstep
+// or a missed command in realtime. So the world asks for 4 MB (the kernel caps it at net.core.rmem_max, which is
+// 208 KB on a stock Debian: raise it with sysctl for swarms of hundreds; docs/wire.md).
+wire::ParticipantOptions world_participant_options(int domain) {
+  wire::ParticipantOptions options{domain, "swarm_world"};
+  options.receive_buffer_bytes = 4u << 20;
+  return options;
+}
+
 // Why a command was not taken, counted per robot (world_result.json robots[].commands_rejected_by).
 enum class Rejection { WrongRobot, NonFinite, BadMode, FutureTick, NotOwner, StaleOrDuplicate };
 constexpr const char* kRejectionNames[] = {"wrong_robot", "non_finite", "bad_mode", "future_tick", "not_owner",
@@ -229,7 +239,7 @@ void fill_camera(const std::vector<Blob>& blobs, std::vector<msg::Blob>& out) {
 class Server {
  public:
   Server(const scenario::Scenario& scenario, const ServerOptions& options)
-      : scenario_(scenario), options_(options), world_(scenario), participant_(wire::ParticipantOptions{options.domain, "swarm_world"}) {
+      : scenario_(scenario), options_(options), world_(scenario), participant_(world_participant_options(options.domain)) {
     const std::size_t n = world_.robot_count();
     barrier_.slots.resize(n);
     barrier_.answered_tick.assign(n, false);
