@@ -3,12 +3,53 @@
 #include "idl/fastdds_thread_id.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include <cstdio>
 #include <cstdlib>
 
 namespace swarm::wire {
+namespace {
+constexpr const char* kWorldUserData = "swarm-world run=";
+constexpr std::size_t kTokenDigits = 16;
+
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+}  // namespace
+
+std::string format_run_token(std::uint64_t token) {
+  char buffer[kTokenDigits + 1];
+  std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(token));
+  return buffer;
+}
+
+std::optional<std::uint64_t> parse_run_token(const std::string& hex) {
+  if (hex.empty() || hex.size() > kTokenDigits) return std::nullopt;
+  std::uint64_t value = 0;
+  for (char c : hex) {
+    const int digit = hex_digit(c);
+    if (digit < 0) return std::nullopt;
+    value = (value << 4) | static_cast<std::uint64_t>(digit);
+  }
+  return value;
+}
+
+std::string world_user_data(std::uint64_t token) { return kWorldUserData + format_run_token(token); }
+
+std::optional<std::uint64_t> run_token_from_user_data(const std::vector<std::uint8_t>& user_data) {
+  const std::string text(user_data.begin(), user_data.end());
+  const std::size_t start = std::char_traits<char>::length(kWorldUserData);
+  if (text.compare(0, start, kWorldUserData) != 0 || text.size() < start + kTokenDigits) return std::nullopt;
+  // Exactly 16 digits, then the end or a space: what world_user_data writes, with room for more fields.
+  if (text.size() > start + kTokenDigits && text[start + kTokenDigits] != ' ') return std::nullopt;
+  return parse_run_token(text.substr(start, kTokenDigits));
+}
 
 int default_domain() {
   if (const char* env = std::getenv("SWARM_DOMAIN")) return std::atoi(env);
@@ -34,6 +75,33 @@ Transport transport_from_environment() {
   if (auto transport = transport_from_string(env)) return *transport;
   throw WireError(std::string("SWARM_TRANSPORT='") + env + "' (allowed: udp, datasharing)");
 }
+
+// Hands discovery's participant events to ParticipantOptions::on_participant. Installed with an empty status
+// mask, so that no reader's or writer's status ever falls through to it (Fast DDS calls
+// on_participant_discovery whatever the mask).
+class Participant::DiscoveryListener : public dds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(std::function<void(const ParticipantAnnouncement&)> hook) : hook_(std::move(hook)) {}
+  void on_participant_discovery(dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    ParticipantAnnouncement out;
+    switch (info.status) {
+      case Info::DISCOVERED_PARTICIPANT: out.status = ParticipantAnnouncement::Status::Discovered; break;
+      case Info::CHANGED_QOS_PARTICIPANT: out.status = ParticipantAnnouncement::Status::Changed; break;
+      case Info::REMOVED_PARTICIPANT:
+      case Info::DROPPED_PARTICIPANT:
+      default: out.status = ParticipantAnnouncement::Status::Left; break;
+    }
+    const auto& prefix = info.info.m_guid.guidPrefix.value;
+    std::copy(std::begin(prefix), std::end(prefix), out.guid_prefix.begin());
+    out.user_data = info.info.m_userData.data_vec();
+    hook_(out);
+  }
+
+ private:
+  std::function<void(const ParticipantAnnouncement&)> hook_;
+};
 
 Participant::Participant(const ParticipantOptions& options)
     : udp_only_(options.udp_only || transport_from_environment() == Transport::Udp) {
@@ -68,7 +136,16 @@ Participant::Participant(const ParticipantOptions& options)
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
-  participant_ = factory->create_participant(options.domain, qos);
+  if (!options.user_data.empty()) {
+    qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(options.user_data.begin(),
+                                                                          options.user_data.end()));
+  }
+  if (options.on_participant) {
+    discovery_listener_ = std::make_unique<DiscoveryListener>(options.on_participant);
+    participant_ = factory->create_participant(options.domain, qos, discovery_listener_.get(), dds::StatusMask::none());
+  } else {
+    participant_ = factory->create_participant(options.domain, qos);
+  }
   if (participant_ == nullptr) {
     throw WireError("cannot create DDS participant '" + options.name + "' on domain " +
                     std::to_string(options.domain));

@@ -14,14 +14,17 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace swarm::wire {
 
@@ -31,13 +34,42 @@ struct WireError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What discovery says about another participant of the domain (ParticipantOptions::on_participant).
+struct ParticipantAnnouncement {
+  enum class Status { Discovered, Changed, Left };
+  Status status = Status::Discovered;
+  std::array<std::uint8_t, 12> guid_prefix{};
+  std::vector<std::uint8_t> user_data;  // its USER_DATA QoS, as it announces it
+};
+
 struct ParticipantOptions {
+  // Not an aggregate, so that a brace initialiser may leave out the options it does not need.
+  ParticipantOptions(int domain_id = 0, std::string participant_name = "swarm", bool udp = false,
+                     std::string announced = {})
+      : domain(domain_id), name(std::move(participant_name)), udp_only(udp), user_data(std::move(announced)) {}
   int domain = 0;
   std::string name = "swarm";
   // UDP only, no shared memory, whatever SWARM_TRANSPORT says: for observers (the orchestrator, test probes)
   // that may be killed without a chance to clean up, so they never own a /dev/shm segment.
   bool udp_only = false;
+  // USER_DATA QoS this participant announces to every other one (a world: its run's token, docs/wire.md).
+  std::string user_data;
+  // Called on a Fast DDS thread for each participant discovered, changed or gone, from the first one on (the
+  // listener is installed as the participant is created). Must not block.
+  std::function<void(const ParticipantAnnouncement&)> on_participant;
 };
+
+// A run's token (docs/wire.md, "Whose readings an agent takes"): `swarm run` draws one per run, the world
+// announces it in its participant's USER_DATA, and the run's agents take readings only from writers whose
+// participant announces it.
+// "0a1b...": 16 lowercase hex digits.
+std::string format_run_token(std::uint64_t token);
+// 1 to 16 hex digits (either case); nullopt otherwise.
+std::optional<std::uint64_t> parse_run_token(const std::string& hex);
+// The USER_DATA a world announces its run's token in: "swarm-world run=<16 hex digits>".
+std::string world_user_data(std::uint64_t token);
+// The token a participant's USER_DATA announces, if it is a world's announcement of one.
+std::optional<std::uint64_t> run_token_from_user_data(const std::vector<std::uint8_t>& user_data);
 
 // Domain id used when neither a command-line flag nor SWARM_DOMAIN says otherwise.
 int default_domain();
@@ -87,9 +119,11 @@ class Participant {
   dds::DomainParticipant* raw() const { return participant_; }
 
  private:
+  class DiscoveryListener;
   dds::Topic* find_or_create_topic(const std::string& name, dds::TypeSupport& type);
 
   bool udp_only_ = false;
+  std::unique_ptr<DiscoveryListener> discovery_listener_;  // outlives participant_ (deleted in the destructor)
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
@@ -136,12 +170,23 @@ class Reader : private dds::DataReaderListener {
  public:
   using OnSample = std::function<void(const Msg&)>;
   using OnLiveliness = std::function<void(int alive_writers)>;
+  // For a reader that judges each sample by its writer: the sample with its SampleInfo (sample_identity names
+  // the writer), and each writer that stops being matched (its GUID as an instance handle).
+  struct WriterAware {
+    std::function<void(const Msg&, const dds::SampleInfo&)> on_sample;
+    std::function<void(const dds::InstanceHandle_t& writer)> on_writer_left;
+  };
 
   Reader(Participant& participant, const std::string& topic_name, const dds::DataReaderQos& qos,
          OnSample on_sample, OnLiveliness on_liveliness = {})
       : participant_(participant),
         on_sample_(std::move(on_sample)),
         on_liveliness_(std::move(on_liveliness)) {
+    reader_ = participant.create_reader(participant.topic<PubSubType>(topic_name), qos, this);
+  }
+  Reader(Participant& participant, const std::string& topic_name, const dds::DataReaderQos& qos,
+         WriterAware hooks)
+      : participant_(participant), writer_aware_(std::move(hooks)) {
     reader_ = participant.create_reader(participant.topic<PubSubType>(topic_name), qos, this);
   }
   ~Reader() override { participant_.delete_reader(reader_); }
@@ -155,11 +200,19 @@ class Reader : private dds::DataReaderListener {
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) on_sample_(sample_);
+      if (!info.valid_data) continue;
+      if (on_sample_) {
+        on_sample_(sample_);
+      } else if (writer_aware_.on_sample) {
+        writer_aware_.on_sample(sample_, info);
+      }
     }
   }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
     matched_ = status.current_count;
+    if (status.current_count_change < 0 && writer_aware_.on_writer_left) {
+      writer_aware_.on_writer_left(status.last_publication_handle);
+    }
   }
   void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& status) override {
     if (on_liveliness_) on_liveliness_(status.alive_count);
@@ -168,6 +221,7 @@ class Reader : private dds::DataReaderListener {
   Participant& participant_;
   OnSample on_sample_;
   OnLiveliness on_liveliness_;
+  WriterAware writer_aware_;
   Msg sample_;
   dds::DataReader* reader_ = nullptr;
   std::atomic<int> matched_{0};

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -134,8 +135,15 @@ nlohmann::json read_json(const std::string& path) {
 
 }  // namespace
 
+std::string new_run_token() {
+  std::random_device entropy;
+  const std::uint64_t token = (static_cast<std::uint64_t>(entropy()) << 32) ^ entropy();
+  return wire::format_run_token(token);
+}
+
 std::vector<std::string> agent_argv(const scenario::Scenario& scenario, const scenario::RobotDef& robot,
-                                    const std::string& bin_dir, int domain) {
+                                    const std::string& bin_dir, int domain, const std::string& run_token,
+                                    const std::string& report_file) {
   const scenario::ControllerDef* def = scenario.find_controller(robot.controller);
   if (def == nullptr) throw std::invalid_argument("robot " + robot.id + " has no controller definition");
   std::vector<std::string> argv = {bin_dir + "/swarm_agent", "--id", robot.id, "--controller", def->name,
@@ -146,6 +154,8 @@ std::vector<std::string> agent_argv(const scenario::Scenario& scenario, const sc
     argv.push_back("--param");
     argv.push_back(name + "=" + value);
   }
+  if (!run_token.empty()) argv.insert(argv.end(), {"--run-token", run_token});
+  if (!report_file.empty()) argv.insert(argv.end(), {"--report", report_file});
   return argv;
 }
 
@@ -190,6 +200,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   }
   std::error_code ec;
   fs::create_directories(options.out_dir + "/logs", ec);
+  if (!ec) fs::create_directories(options.out_dir + "/agents", ec);  // the agents' reports
   if (ec) {
     std::cerr << "swarm: error: cannot create " << options.out_dir << ": " << ec.message() << "\n";
     return 2;
@@ -202,6 +213,8 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   const int domain = pick_domain(options);
   const std::string mode = options.mode ? *options.mode : scenario::to_string(scenario.cosim.mode);
   const std::uint64_t seed = scenario.experiment.random_seed;
+  // The world announces it, and the run's agents take readings only from writers that do (docs/wire.md).
+  const std::string run_token = new_run_token();
   const std::string scenario_path = fs::absolute(options.scenario_path).string();
   spdlog::info("{}: {} robots, {} mode, {} s, seed {}, DDS domain {}", options.scenario_path,
                scenario.robots.size(), mode, duration, seed, domain);
@@ -245,13 +258,14 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
         "world",
         {bin_dir + "/swarm_world", "--scenario", scenario_path, "--out", options.out_dir, "--mode", mode,
          "--duration", format_number(duration), "--seed", std::to_string(seed), "--domain", std::to_string(domain),
-         "--startup-timeout", format_number(options.startup_timeout)},
+         "--startup-timeout", format_number(options.startup_timeout), "--run-token", run_token},
         options.out_dir + "/logs/world.log");
     for (const auto& robot : scenario.robots) {
       AgentEntry entry;
       entry.robot = robot.id;
       entry.kind = scenario::to_string(robot.kind);
-      entry.argv = agent_argv(scenario, robot, bin_dir, domain);
+      entry.argv = agent_argv(scenario, robot, bin_dir, domain, run_token,
+                              options.out_dir + "/agents/" + robot.id + ".json");
       entry.child = processes.start(robot.id, entry.argv, options.out_dir + "/logs/" + robot.id + ".log");
       agents.push_back(std::move(entry));
     }
@@ -363,6 +377,8 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     return 1;
   }
   nlohmann::json summary = make_summary(scenario, world_result, trajectories, process_list, timeline);
+  merge_agent_reports(summary, options.out_dir + "/agents", run_token);
+  summary["run_token"] = run_token;
   summary["domain"] = domain;
   summary["discovery"] = discovery;
   summary["transport"] = wire::to_string(*transport);

@@ -41,8 +41,15 @@ inline std::string effective_discovery(const std::string& requested, std::size_t
 }
 
 // The command line of robot's agent, as a run starts it (and as a test or a hardware set-up can start one by hand).
+// With `run_token` (hex), the agent takes readings only from the world started with the same --run-token; without
+// one, from the first writer it hears (docs/wire.md, "Whose readings an agent takes"). With `report_file`, it
+// writes its report there as it exits (summary.json's readings_ignored).
 std::vector<std::string> agent_argv(const scenario::Scenario& scenario, const scenario::RobotDef& robot,
-                                    const std::string& bin_dir, int domain);
+                                    const std::string& bin_dir, int domain, const std::string& run_token = "",
+                                    const std::string& report_file = "");
+
+// A fresh random run token, as hex (wire::format_run_token).
+std::string new_run_token();
 
 // Returns the process exit code: 0 completed, 1 the run failed, 2 bad input (nothing was started),
 // 130 interrupted.

@@ -1,5 +1,7 @@
 #include "orchestrator/summary.hpp"
 
+#include <fstream>
+
 #include <cmath>
 #include <optional>
 
@@ -211,6 +213,24 @@ nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::
                  {"observed", world_result.value("events", nlohmann::json::array())}};
   s["processes"] = processes;
   return s;
+}
+
+void merge_agent_reports(nlohmann::json& summary, const std::string& agents_dir, const std::string& run_token) {
+  if (!summary.contains("robots") || !summary["robots"].is_array()) return;
+  for (auto& robot : summary["robots"]) {
+    nlohmann::json report;
+    std::ifstream in(agents_dir + "/" + robot.value("id", std::string()) + ".json");
+    if (in) {
+      try {
+        report = nlohmann::json::parse(in);
+      } catch (const std::exception&) {
+        report = nullptr;
+      }
+    }
+    const bool ours = report.is_object() && report.value("run_token", nlohmann::json()) == run_token;
+    robot["readings_ignored"] = ours ? report.value("readings_ignored", nlohmann::json()) : nlohmann::json();
+    robot["readings_ignored_by"] = ours ? report.value("readings_ignored_by", nlohmann::json()) : nlohmann::json();
+  }
 }
 
 }  // namespace swarm::orchestrator

@@ -32,4 +32,10 @@ nlohmann::json make_summary(const scenario::Scenario& scenario, const nlohmann::
                             const Trajectories& trajectories, const nlohmann::json& processes,
                             const Timeline& timeline);
 
+// Merges each robot's agent report (`swarm_agent --report`, written as the agent exits; docs/output.md) into
+// summary["robots"]: `readings_ignored` (the readings it dropped, not from its world) and `readings_ignored_by`
+// (per reason). A report whose run_token is not `run_token` is from another run and skipped; a robot without
+// one (its agent was killed, or never ran) gets null for both.
+void merge_agent_reports(nlohmann::json& summary, const std::string& agents_dir, const std::string& run_token);
+
 }  // namespace swarm::orchestrator

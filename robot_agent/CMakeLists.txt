@@ -21,6 +21,8 @@ target_link_libraries(swarm_controllers PUBLIC Eigen3::Eigen PRIVATE swarm_warni
 # hardware bridge.
 add_executable(swarm_agent
   node/main.cpp
-  node/agent_node.cpp)
-target_link_libraries(swarm_agent PRIVATE swarm_controllers swarm_wire spdlog::spdlog swarm_warnings)
+  node/agent_node.cpp
+  node/readings_filter.cpp)
+target_link_libraries(swarm_agent PRIVATE swarm_controllers swarm_wire spdlog::spdlog nlohmann_json::nlohmann_json
+                      swarm_warnings)
 target_link_libraries(swarm_agent PRIVATE CLI11::CLI11)

@@ -4,16 +4,21 @@
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
+#include <fstream>
 #include <mutex>
 #include <optional>
 
 #include "idl/participant.hpp"
 #include "idl/qos.hpp"
 #include "idl/topics.hpp"
+#include "robot_agent/node/readings_filter.hpp"
 
 namespace swarm::agent {
 namespace {
@@ -198,6 +203,47 @@ OwnerWatch::Participant guid_prefix(const wire::Participant& participant) {
   return out;
 }
 
+WriterGuid writer_of(const eprosima::fastdds::dds::SampleInfo& info) {
+  WriterGuid out{};
+  const auto& guid = info.sample_identity.writer_guid();
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), out.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), out.begin() + 12);
+  return out;
+}
+
+const char* why(ReadingDrop drop) {
+  return drop == ReadingDrop::WrongToken ? "its participant does not announce this run's token"
+                                         : "not the writer this agent is attached to";
+}
+
+// The final log line and the report (--report): what the agent answered, took and ignored.
+void report(const AgentOptions& options, std::uint64_t answered, const ReadingsFilter& filter) {
+  const ReadingsFilter::Counts counts = filter.counts();
+  spdlog::info("{}: stopping after {} commands; readings taken {}, ignored {} ({} wrong_token, {} not_attached)",
+               options.robot_id, answered, counts.taken, counts.ignored(), counts.wrong_token, counts.not_attached);
+  if (options.report_path.empty()) return;
+  const nlohmann::json out = {
+      {"robot", options.robot_id},
+      {"run_token", options.run_token ? nlohmann::json(wire::format_run_token(*options.run_token)) : nlohmann::json()},
+      {"commands", answered},
+      {"readings_taken", counts.taken},
+      {"readings_ignored", counts.ignored()},
+      {"readings_ignored_by", {{"wrong_token", counts.wrong_token}, {"not_attached", counts.not_attached}}}};
+  // Written beside, then renamed: whoever reads it sees a whole report or none.
+  const std::string partial = options.report_path + ".partial";
+  {
+    std::ofstream file(partial);
+    file << out.dump(2) << "\n";
+    if (!file) {
+      spdlog::error("{}: cannot write the report {}", options.robot_id, partial);
+      return;
+    }
+  }
+  if (std::rename(partial.c_str(), options.report_path.c_str()) != 0) {
+    spdlog::error("{}: cannot write the report {}", options.robot_id, options.report_path);
+  }
+}
+
 // The control loop, the same for both kinds: wait for readings, step the controller, answer with the tick.
 // It runs in its own thread, not in the DDS listener, and the listener only copies. Stepping inside the listener
 // saves a wake-up per tick (measured: about 15 % more lockstep ticks/s at 100 agents); it was tried three times
@@ -211,15 +257,47 @@ OwnerWatch::Participant guid_prefix(const wire::Participant& participant) {
 //   against none seen with this design. So the short callback stays while that defect is there.
 template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandType, class Controller>
 int control_loop(const AgentOptions& options, Controller& controller, const std::atomic<bool>& stop) {
-  wire::Participant participant(wire::ParticipantOptions{options.domain, "swarm_agent_" + options.robot_id});
+  // Declared before the participant, whose Fast DDS threads call into it until the participant is gone.
+  ReadingsFilter filter(options.run_token, std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(options.world_timeout)));
   Mailbox<SensorsMsg> mailbox;
+  wire::ParticipantOptions participant_options{options.domain, "swarm_agent_" + options.robot_id};
+  participant_options.on_participant = [&filter](const wire::ParticipantAnnouncement& announced) {
+    if (announced.status == wire::ParticipantAnnouncement::Status::Left) {
+      filter.participant_left(announced.guid_prefix);
+    } else {
+      filter.participant_announced(announced.guid_prefix, wire::run_token_from_user_data(announced.user_data));
+    }
+  };
+  wire::Participant participant(participant_options);
   // A reading taken before the world could hear this agent is answered once it can (below).
   wire::Writer<CommandMsg, CommandType> commands(participant, wire::command_topic(options.robot_id),
                                                  wire::command_writer_qos(),
                                                  [&mailbox](int matched) { if (matched > 0) mailbox.wake(); });
+  // Only the readings of the writer the filter is attached to reach the control loop (docs/wire.md, "Whose
+  // readings an agent takes"); the first dropped sample of each other writer is logged, all are counted.
+  typename wire::Reader<SensorsMsg, SensorsType>::WriterAware hooks;
+  hooks.on_sample = [&](const SensorsMsg& sample, const eprosima::fastdds::dds::SampleInfo& info) {
+    const WriterGuid writer = writer_of(info);
+    const ReadingsFilter::Verdict verdict = filter.judge(writer, Clock::now());
+    if (verdict.drop == ReadingDrop::None) {
+      if (verdict.attached) {
+        spdlog::info("{}: taking readings from writer {} (tick {})", options.robot_id, to_string(writer),
+                     sample.tick());
+      }
+      mailbox.put(sample);
+    } else if (verdict.first_from_writer) {
+      spdlog::warn("{}: ignoring readings from writer {}: {} (its tick {})", options.robot_id, to_string(writer),
+                   why(verdict.drop), sample.tick());
+    }
+  };
+  hooks.on_writer_left = [&filter](const eprosima::fastdds::dds::InstanceHandle_t& writer) {
+    WriterGuid guid{};
+    for (std::size_t i = 0; i < guid.size(); ++i) guid[i] = writer.value[i];
+    filter.writer_left(guid);
+  };
   wire::Reader<SensorsMsg, SensorsType> sensors(participant, wire::sensors_topic(options.robot_id),
-                                                wire::sensors_reader_qos(),
-                                                [&mailbox](const SensorsMsg& sample) { mailbox.put(sample); });
+                                                wire::sensors_reader_qos(), std::move(hooks));
   spdlog::info("{}: controller '{}' ready", options.robot_id, options.controller);
   OwnerWatch owner(guid_prefix(participant));
 
@@ -267,6 +345,7 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
       // reports a second writer. Under SWARM_DELIVERY=reliable, the answer may still be waiting for a repair:
       // let it be acknowledged before the writer goes away (best effort returns at once).
       commands.wait_for_acknowledgments(std::chrono::seconds(1));
+      report(options, answered, filter);
       return kExitAnotherAgentOwnsRobot;
     }
     if (owner.contested() && !was_contested) {
@@ -289,7 +368,7 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
     commands.write(*last_command);
     ++answered;
   }
-  spdlog::info("{}: stopping after {} commands", options.robot_id, answered);
+  report(options, answered, filter);
   return 0;
 }
 

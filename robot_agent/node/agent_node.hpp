@@ -5,6 +5,7 @@
 // the same loop serves a realtime world or a hardware bridge, which it cannot tell apart.
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "robot_agent/control_interface/controller.hpp"
@@ -19,6 +20,11 @@ struct AgentOptions {
   int domain = 0;
   double tick_period = 0.1;      // s
   double world_timeout = 2.0;    // wall s of silence after which the agent reports the world lost
+  // The run's token (docs/wire.md, "Whose readings an agent takes"): readings are taken only from writers whose
+  // participant announces it. Without one, from the first writer heard from, until it is gone or silent for
+  // world_timeout.
+  std::optional<std::uint64_t> run_token;
+  std::string report_path;       // if set, a JSON report of what the agent took and ignored, written at exit
 };
 
 // Exit code of an agent that found another, live agent driving its robot (docs/wire.md, "One agent per robot").

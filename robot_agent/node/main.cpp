@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> params;
   bool list = false;
   std::string log_level = "info";
+  std::string run_token;
   app.add_flag("--list", list, "list the controllers this binary knows, with their parameters");
   app.add_option("--id", options.robot_id, "robot id, e.g. fb0 (topics rt/<id>/sensors and rt/<id>/cmd)");
   app.add_option("--controller", options.controller, "controller name (see --list)");
@@ -44,6 +45,12 @@ int main(int argc, char** argv) {
   app.add_option("--domain", options.domain, "DDS domain id");
   app.add_option("--tick-period", options.tick_period, "seconds per tick")->check(CLI::PositiveNumber);
   app.add_option("--world-timeout", options.world_timeout, "seconds of silence before the world counts as lost");
+  app.add_option("--run-token", run_token,
+                 "hex token of the run: take readings only from writers whose participant announces it (the world "
+                 "given the same --run-token). Without it: from the first writer heard from, until it is gone or "
+                 "silent for --world-timeout");
+  app.add_option("--report", options.report_path,
+                 "write a JSON report at exit: commands answered, readings taken and ignored by reason");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
 
@@ -54,6 +61,13 @@ int main(int argc, char** argv) {
   if (options.robot_id.empty() || options.controller.empty()) {
     std::cerr << "swarm_agent: error: --id and --controller are required (or --list)\n";
     return 2;
+  }
+  if (!run_token.empty()) {
+    options.run_token = swarm::wire::parse_run_token(run_token);
+    if (!options.run_token) {
+      std::cerr << "swarm_agent: error: --run-token '" << run_token << "' is not 1 to 16 hex digits\n";
+      return 2;
+    }
   }
   for (const auto& p : params) {
     const auto eq = p.find('=');

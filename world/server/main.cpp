@@ -6,6 +6,7 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <optional>
 
 #include "idl/participant.hpp"
 #include "scenario/scenario.hpp"
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   int domain = swarm::wire::default_domain();
   double startup_timeout = 60;
   std::string log_level = "info";
+  std::string run_token;
   bool list = false;
   app.add_flag("--list", list, "print the robot kinds, entities, sensors, actuators and media this world knows, "
                                "with their parameters and defaults, and exit");
@@ -38,6 +40,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed (default: the scenario's)");
   app.add_option("--domain", domain, "DDS domain id");
   app.add_option("--startup-timeout", startup_timeout, "wall seconds to wait for all agents");
+  app.add_option("--run-token", run_token,
+                 "hex token of the run, announced in discovery: agents given the same --run-token take readings "
+                 "only from this world (docs/wire.md, \"Whose readings an agent takes\")");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
   if (list) {
@@ -47,6 +52,14 @@ int main(int argc, char** argv) {
   if (scenario_path.empty()) {
     std::cerr << "swarm_world: error: --scenario is required (or --list)\n";
     return 2;
+  }
+  std::optional<std::uint64_t> token;
+  if (!run_token.empty()) {
+    token = swarm::wire::parse_run_token(run_token);
+    if (!token) {
+      std::cerr << "swarm_world: error: --run-token '" << run_token << "' is not 1 to 16 hex digits\n";
+      return 2;
+    }
   }
 
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -62,6 +75,7 @@ int main(int argc, char** argv) {
     options.domain = domain;
     options.out_dir = out_dir;
     options.startup_timeout = startup_timeout;
+    if (token) options.participant_user_data = swarm::wire::world_user_data(*token);
     options.mode = scenario.cosim.mode;
     if (!mode.empty()) {
       auto parsed = swarm::scenario::time_mode_from_string(mode);

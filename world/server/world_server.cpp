@@ -229,7 +229,7 @@ void fill_camera(const std::vector<Blob>& blobs, std::vector<msg::Blob>& out) {
 class Server {
  public:
   Server(const scenario::Scenario& scenario, const ServerOptions& options)
-      : scenario_(scenario), options_(options), world_(scenario), participant_(wire::ParticipantOptions{options.domain, "swarm_world"}) {
+      : scenario_(scenario), options_(options), world_(scenario), participant_(wire::ParticipantOptions{options.domain, "swarm_world", false, options.participant_user_data}) {
     const std::size_t n = world_.robot_count();
     barrier_.slots.resize(n);
     barrier_.answered_tick.assign(n, false);

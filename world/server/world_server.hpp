@@ -20,6 +20,7 @@ struct ServerOptions {
   std::string out_dir = ".";     // poses.csv and world_result.json go here
   double startup_timeout = 60;   // wall s to wait for every agent to connect
   double status_period = 0.25;   // wall s between WorldStatus samples
+  std::string participant_user_data;  // announced in discovery: the run's token (wire::world_user_data)
 };
 
 enum class ServerExit : int { Completed = 0, Error = 1, AgentsMissing = 3, Interrupted = 130 };
