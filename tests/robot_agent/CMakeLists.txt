@@ -16,3 +16,7 @@ swarm_add_test(test_behaviours_closed_loop LIBS swarm_controllers SOURCES
   test_lattice_closed_loop.cpp test_circle_formation_closed_loop.cpp test_leader_following_closed_loop.cpp
   test_aggregation_closed_loop.cpp test_dispersion_closed_loop.cpp test_flocking_closed_loop.cpp)
 swarm_add_test(test_footbot_diffusion SOURCES test_footbot_diffusion.cpp LIBS swarm_controllers)
+# Whose readings an agent takes: the agent node's writer filter, pure (GUIDs given by hand), and the run token's
+# text forms from the wire layer.
+swarm_add_test(test_readings_filter SOURCES test_readings_filter.cpp ${PROJECT_SOURCE_DIR}/robot_agent/node/readings_filter.cpp
+  LIBS swarm_wire)
