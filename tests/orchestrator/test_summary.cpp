@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "synthetic_run.hpp"
 
@@ -98,6 +99,33 @@ TEST_F(SummaryOfSyntheticRun, NeverConvergedIsNull) {
   EXPECT_TRUE(s["formation"]["sdl"]["overshoot"].is_null());
   EXPECT_TRUE(s["formation"]["sdl"]["rebound"].is_null());
   EXPECT_TRUE(s["formation"]["ebc"]["convergence_time"].is_null());
+}
+
+// The agents' reports (swarm_agent --report) merged into robots[]: only this run's, null where there is none.
+TEST(AgentReports, MergeIntoRobotsOnlyForThisRunsToken) {
+  const auto dir = std::filesystem::temp_directory_path() / ("swarm_test_agent_reports_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& robot, const std::string& token, int wrong_token, int not_attached) {
+    std::ofstream(dir / (robot + ".json"))
+        << nlohmann::json{{"robot", robot},
+                          {"run_token", token},
+                          {"readings_ignored", wrong_token + not_attached},
+                          {"readings_ignored_by", {{"wrong_token", wrong_token}, {"not_attached", not_attached}}}};
+  };
+  write("fb0", "00000000000000aa", 5, 2);
+  write("fb1", "00000000000000bb", 9, 9);  // another run's, left in the same directory
+  std::ofstream(dir / "fb2.json") << "{ not json";
+  nlohmann::json summary = {{"robots", {{{"id", "fb0"}}, {{"id", "fb1"}}, {{"id", "fb2"}}, {{"id", "fb3"}}}}};
+  merge_agent_reports(summary, dir.string(), "00000000000000aa");
+  EXPECT_EQ(summary["robots"][0]["readings_ignored"], 7);
+  EXPECT_EQ(summary["robots"][0]["readings_ignored_by"]["wrong_token"], 5);
+  EXPECT_EQ(summary["robots"][0]["readings_ignored_by"]["not_attached"], 2);
+  for (int i : {1, 2, 3}) {
+    EXPECT_TRUE(summary["robots"][i]["readings_ignored"].is_null()) << summary["robots"][i];
+    EXPECT_TRUE(summary["robots"][i]["readings_ignored_by"].is_null()) << summary["robots"][i];
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
