@@ -57,8 +57,8 @@ bool finite(double v) { return std::isfinite(v); }
 // same millisecond or two; a datagram that finds the socket's buffer full is dropped, and costs a repair in lockstep
 // or a missed command in realtime. So the world asks for 4 MB (the kernel caps it at net.core.rmem_max, which is
 // 208 KB on a stock Debian: raise it with sysctl for swarms of hundreds; docs/wire.md).
-wire::ParticipantOptions world_participant_options(int domain) {
-  wire::ParticipantOptions options{domain, "swarm_world"};
+wire::ParticipantOptions world_participant_options(int domain, const std::string& user_data) {
+  wire::ParticipantOptions options{domain, "swarm_world", false, user_data};
   options.receive_buffer_bytes = 4u << 20;
   return options;
 }
@@ -239,7 +239,8 @@ void fill_camera(const std::vector<Blob>& blobs, std::vector<msg::Blob>& out) {
 class Server {
  public:
   Server(const scenario::Scenario& scenario, const ServerOptions& options)
-      : scenario_(scenario), options_(options), world_(scenario), participant_(world_participant_options(options.domain)) {
+      : scenario_(scenario), options_(options), world_(scenario),
+        participant_(world_participant_options(options.domain, options.participant_user_data)) {
     const std::size_t n = world_.robot_count();
     barrier_.slots.resize(n);
     barrier_.answered_tick.assign(n, false);
