@@ -115,4 +115,25 @@ dds::DataReaderQos status_reader_qos() {
   return qos;
 }
 
+dds::DataWriterQos control_writer_qos() {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  qos.data_sharing().off();
+  fast_repair(qos);  // a gate holds the whole run: a lost sample must not wait for the default 3 s heartbeat
+  return qos;
+}
+
+dds::DataReaderQos control_reader_qos() {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  qos.data_sharing().off();
+  return qos;
+}
+
 }  // namespace swarm::wire

@@ -34,4 +34,10 @@ eprosima::fastdds::dds::DataReaderQos command_reader_qos();
 eprosima::fastdds::dds::DataWriterQos status_writer_qos();
 eprosima::fastdds::dds::DataReaderQos status_reader_qos();
 
+// Fault gate, world <-> orchestrator, both directions (swarm_control.idl): reliable and transient-local, keep-last
+// 1, no data-sharing. Every gate waits for its answer, so none may be lost, and a reader that matches late still
+// gets the newest; the orchestrator's participant is UDP only.
+eprosima::fastdds::dds::DataWriterQos control_writer_qos();
+eprosima::fastdds::dds::DataReaderQos control_reader_qos();
+
 }  // namespace swarm::wire

@@ -12,4 +12,8 @@ inline std::string command_topic(const std::string& robot) { return "rt/" + robo
 // Swarm-wide, published by the world, read by the orchestrator and any observer.
 inline std::string world_status_topic() { return "rt/swarm/world_status"; }
 
+// Lockstep fault gate (swarm_control.idl): the world asks, the orchestrator answers once the faults are applied.
+inline std::string fault_gate_topic() { return "rt/swarm/fault_gate"; }
+inline std::string fault_gate_done_topic() { return "rt/swarm/fault_gate_done"; }
+
 }  // namespace swarm::wire

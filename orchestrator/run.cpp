@@ -245,7 +245,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
         "world",
         {bin_dir + "/swarm_world", "--scenario", scenario_path, "--out", options.out_dir, "--mode", mode,
          "--duration", format_number(duration), "--seed", std::to_string(seed), "--domain", std::to_string(domain),
-         "--startup-timeout", format_number(options.startup_timeout)},
+         "--startup-timeout", format_number(options.startup_timeout), "--fault-gate"},
         options.out_dir + "/logs/world.log");
     for (const auto& robot : scenario.robots) {
       AgentEntry entry;
@@ -268,6 +268,20 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     spdlog::warn("no control channel ({}); swarm kill/stop/restart/status will not reach this run", e.what());
   }
   Supervisor supervisor(processes, agents, options.out_dir, started);
+  // Lockstep: scheduled faults happen at their tick, when the world stops at its fault gate and asks for them
+  // (supervisor.hpp FaultGateServer); a lockstep world runs far faster than real time and would not wait for the
+  // status-driven firing below. The world learns of the gate from --fault-gate above, and its transient-local
+  // request reaches this reader whenever it matches.
+  std::unique_ptr<FaultGateServer> fault_gate;
+  if (scenario::time_mode_from_string(mode) == scenario::TimeMode::Lockstep && !scenario.faults.empty()) {
+    try {
+      fault_gate = std::make_unique<FaultGateServer>(domain, scenario);
+    } catch (const std::exception& e) {
+      std::cerr << "swarm: error: " << e.what() << "\n";
+      processes.stop_all(std::chrono::milliseconds(2000));
+      return 1;
+    }
+  }
 
   // ---- watch ---------------------------------------------------------------------------------------------
   const bool tty = ::isatty(STDERR_FILENO) != 0;
@@ -286,8 +300,10 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     msg::WorldStatus s;
     const bool have_status = status.latest(s);
     if (have_status) supervisor.observe(s);
-    // Scheduled faults fire when the world reports their simulated time.
-    while (have_status && next_fault < scenario.faults.size() && scenario.faults[next_fault].time <= s.time()) {
+    // Realtime: scheduled faults fire when the world reports their simulated time. Lockstep: at the world's gate.
+    if (fault_gate) fault_gate->serve(supervisor);
+    while (!fault_gate && have_status && next_fault < scenario.faults.size() &&
+           scenario.faults[next_fault].time <= s.time()) {
       const scenario::FaultDef& fault = scenario.faults[next_fault++];
       supervisor.apply(scenario::to_string(fault.action), fault.robot, fault.chaos ? "chaos" : "schedule");
     }
@@ -314,14 +330,16 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
       }
       next_progress = Clock::now() + (tty ? std::chrono::milliseconds(250) : std::chrono::seconds(2));
     }
-    if (control) {
-      pollfd p{control->fd(), POLLIN, 0};
-      ::poll(&p, 1, 20);  // wakes at once for a control request; otherwise paces the loop
-    }
-    processes.wait(world_index, std::chrono::milliseconds(control ? 0 : 20));
+    // Wakes at once for a control request or a fault gate; otherwise paces the loop.
+    std::vector<pollfd> wake;
+    if (control) wake.push_back({control->fd(), POLLIN, 0});
+    if (fault_gate) wake.push_back({fault_gate->fd(), POLLIN, 0});
+    if (!wake.empty()) ::poll(wake.data(), wake.size(), 20);
+    processes.wait(world_index, std::chrono::milliseconds(wake.empty() ? 20 : 0));
   }
   if (options.progress && tty) std::cerr << "\n";
   control.reset();  // no control requests once the run is over
+  fault_gate.reset();
 
   // ---- stop everything, leave nothing behind --------------------------------------------------------------
   processes.stop_all(std::chrono::milliseconds(3000));

@@ -1,11 +1,18 @@
 #include "orchestrator/supervisor.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <swarm_control/swarm_controlPubSubTypes.h>
+#include <unistd.h>
 
 #include <sstream>
+#include <stdexcept>
 
+#include "idl/participant.hpp"
+#include "idl/qos.hpp"
 #include "idl/shm_cleanup.hpp"
+#include "idl/topics.hpp"
 
 namespace swarm::orchestrator {
 
@@ -29,6 +36,11 @@ void Supervisor::reap() {
       const std::string how = (c.exit->signaled ? "signal " : "code ") + std::to_string(c.exit->code);
       exits_.push_back({{"robot", agent.robot}, {"pid", c.pid}, {"exit", how}, {"wall_time", wall()},
                         {"time", have_status_ ? latest_.time() : 0.0}});
+      // Killed at a moment the world fixed (lockstep fault gate): dated by it, not by when the exit was seen.
+      if (const auto at = killed_at_.find(c.pid); at != killed_at_.end()) {
+        exits_.back()["time"] = at->second.time;
+        exits_.back()["tick"] = at->second.tick;
+      }
       spdlog::warn("agent {} (pid {}) exited ({}); see {}", agent.robot, c.pid, how, c.log_path);
       if (c.exit->signaled || c.exit->code != 0) wire::clean_stale_shm({c.pid});  // as unclean_exit_pids()
     }
@@ -40,7 +52,8 @@ void Supervisor::observe(const swarm_msgs::msg::WorldStatus& status) {
   have_status_ = true;
 }
 
-nlohmann::json Supervisor::apply(const std::string& action, const std::string& robot, const std::string& source) {
+nlohmann::json Supervisor::apply(const std::string& action, const std::string& robot, const std::string& source,
+                                 std::optional<FaultMoment> at) {
   AgentEntry* agent = find(robot);
   if (agent == nullptr) return {{"ok", false}, {"message", "no robot '" + robot + "' in this run"}};
   const bool running = processes_.child(agent->child).running();
@@ -48,6 +61,7 @@ nlohmann::json Supervisor::apply(const std::string& action, const std::string& r
   std::string message;
   if (action == "kill") {
     if (!running) return {{"ok", false}, {"message", robot + " is not running"}};
+    if (at) killed_at_[pid] = *at;
     processes_.signal(agent->child, SIGKILL);
     message = robot + ": killed (pid " + std::to_string(pid) + ")";
   } else if (action == "stop") {
@@ -62,6 +76,7 @@ nlohmann::json Supervisor::apply(const std::string& action, const std::string& r
     message = robot + ": continued (pid " + std::to_string(pid) + ")";
   } else if (action == "restart") {
     if (running) {
+      if (at) killed_at_[pid] = *at;
       processes_.signal(agent->child, SIGCONT);
       processes_.signal(agent->child, SIGTERM);
       if (!processes_.wait(agent->child, std::chrono::milliseconds(2000))) {
@@ -86,8 +101,9 @@ nlohmann::json Supervisor::apply(const std::string& action, const std::string& r
     return {{"ok", false}, {"message", "unknown action '" + action + "' (kill, stop, cont, restart, status)"}};
   }
   injected_.push_back({{"action", action}, {"robot", robot}, {"source", source}, {"pid", pid},
-                       {"wall_time", wall()}, {"time", have_status_ ? latest_.time() : 0.0},
-                       {"tick", have_status_ ? latest_.tick() : 0u}});
+                       {"wall_time", wall()},
+                       {"time", at ? at->time : have_status_ ? latest_.time() : 0.0},
+                       {"tick", at ? at->tick : have_status_ ? latest_.tick() : 0u}});
   spdlog::info("{} ({})", message, source);
   return {{"ok", true}, {"message", message}};
 }
@@ -132,6 +148,66 @@ nlohmann::json Supervisor::handle(const std::string& request) {
     return {{"ok", false}, {"message", "expected 'status' or '<kill|stop|cont|restart> ROBOT'"}};
   }
   return apply(action, robot, "command");
+}
+
+// ---- the fault gate ----------------------------------------------------------------------------------------
+namespace msg = swarm_msgs::msg;
+
+struct FaultGateServer::Wire {
+  Wire(int domain, FaultGateServer& server)
+      : participant(wire::ParticipantOptions{domain, "swarm_orchestrator_faults", true}),
+        done(participant, wire::fault_gate_done_topic(), wire::control_writer_qos()),
+        gates(participant, wire::fault_gate_topic(), wire::control_reader_qos(), [&server](const msg::FaultGate& g) {
+          {
+            std::lock_guard<std::mutex> lock(server.mutex_);
+            server.waiting_ = g.tick();
+          }
+          const char byte = 1;
+          [[maybe_unused]] const ssize_t n = ::write(server.pipe_[1], &byte, 1);  // full pipe: already woken
+        }) {}
+  wire::Participant participant;
+  wire::Writer<msg::FaultGateDone, msg::FaultGateDonePubSubType> done;
+  wire::Reader<msg::FaultGate, msg::FaultGatePubSubType> gates;
+};
+
+FaultGateServer::FaultGateServer(int domain, const scenario::Scenario& scenario)
+    : faults_(scenario.faults), ticks_per_second_(scenario.experiment.ticks_per_second) {
+  if (::pipe2(pipe_, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error("fault gate: no pipe");
+  wire_ = std::make_unique<Wire>(domain, *this);
+}
+
+FaultGateServer::~FaultGateServer() {
+  wire_.reset();
+  ::close(pipe_[0]);
+  ::close(pipe_[1]);
+}
+
+int FaultGateServer::fd() const { return pipe_[0]; }
+
+void FaultGateServer::serve(Supervisor& supervisor) {
+  char drain[64];
+  while (::read(pipe_[0], drain, sizeof drain) > 0) {
+  }
+  std::optional<std::uint32_t> tick;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tick = waiting_;
+  }
+  if (!tick || (answered_ && *answered_ >= *tick)) return;
+  // The tick's simulated time as the world computes it (World::time: tick * tick period).
+  const FaultMoment at{*tick, *tick * (1.0 / ticks_per_second_)};
+  msg::FaultGateDone done;
+  done.tick(*tick);
+  while (next_ < faults_.size() && scenario::fault_tick(faults_[next_].time, ticks_per_second_) <= *tick) {
+    const scenario::FaultDef& fault = faults_[next_++];
+    const nlohmann::json result =
+        supervisor.apply(scenario::to_string(fault.action), fault.robot, fault.chaos ? "chaos" : "schedule", at);
+    if (!result["ok"].get<bool>()) spdlog::warn("scheduled fault at tick {}: {}", *tick, result["message"].get<std::string>());
+    done.ok().push_back(result["ok"].get<bool>());
+  }
+  done.applied(static_cast<std::uint32_t>(next_));
+  wire_->done.write(done);
+  answered_ = tick;
 }
 
 }  // namespace swarm::orchestrator

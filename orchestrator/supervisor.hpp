@@ -7,11 +7,15 @@
 
 #include <chrono>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "orchestrator/process.hpp"
+#include "scenario/scenario.hpp"
 
 namespace swarm::orchestrator {
 
@@ -25,6 +29,13 @@ struct AgentEntry {
 };
 using AgentTable = std::vector<AgentEntry>;
 
+// The simulated moment a fault is applied at, when the world fixes it (the lockstep fault gate); otherwise the
+// world's latest status gives it.
+struct FaultMoment {
+  std::uint32_t tick = 0;
+  double time = 0;
+};
+
 class Supervisor {
  public:
   using Clock = std::chrono::steady_clock;
@@ -36,7 +47,8 @@ class Supervisor {
   void observe(const swarm_msgs::msg::WorldStatus& status);
 
   // action: kill | stop | cont | restart. Returns {"ok": bool, "message": one line}.
-  nlohmann::json apply(const std::string& action, const std::string& robot, const std::string& source);
+  nlohmann::json apply(const std::string& action, const std::string& robot, const std::string& source,
+                       std::optional<FaultMoment> at = std::nullopt);
   // One control request line: "status" or "<action> <robot>". Returns the JSON response.
   nlohmann::json handle(const std::string& request);
 
@@ -54,8 +66,37 @@ class Supervisor {
   Clock::time_point started_;
   swarm_msgs::msg::WorldStatus latest_;
   bool have_status_ = false;
+  std::map<pid_t, FaultMoment> killed_at_;  // agents killed at a fixed moment: their exit is dated by it
   nlohmann::json injected_ = nlohmann::json::array();
   nlohmann::json exits_ = nlohmann::json::array();
+};
+
+// Lockstep: the orchestrator's half of the world's fault gate (world/server/fault_gate.hpp, idl/swarm_control.idl).
+// The world stops before each tick with scheduled faults due and names the tick; serve() applies every fault due
+// at or before it, through the supervisor, and answers. In realtime the watch loop fires faults from the world's
+// status instead (run.cpp).
+class FaultGateServer {
+ public:
+  FaultGateServer(int domain, const scenario::Scenario& scenario);
+  ~FaultGateServer();
+  FaultGateServer(const FaultGateServer&) = delete;
+  FaultGateServer& operator=(const FaultGateServer&) = delete;
+
+  // Readable when the world waits at a gate (for poll).
+  int fd() const;
+  // Applies the faults of the newest gate, if it has not been answered yet, and answers it.
+  void serve(Supervisor& supervisor);
+
+ private:
+  struct Wire;
+  std::vector<scenario::FaultDef> faults_;
+  int ticks_per_second_;
+  std::size_t next_ = 0;  // faults_[next_] is the first not applied yet
+  std::optional<std::uint32_t> answered_;
+  int pipe_[2] = {-1, -1};  // the gate reader's listener wakes the watch loop through it
+  std::mutex mutex_;
+  std::optional<std::uint32_t> waiting_;  // the newest gate's tick, from the listener
+  std::unique_ptr<Wire> wire_;            // last: destroyed first, so its listener never outlives the rest
 };
 
 }  // namespace swarm::orchestrator

@@ -70,6 +70,12 @@ std::optional<FaultAction> fault_action_from_string(const std::string& name) {
   return std::nullopt;
 }
 
+std::uint64_t fault_tick(double time, int ticks_per_second) {
+  const double ticks = time * ticks_per_second;
+  if (!(ticks > 0)) return 0;
+  return static_cast<std::uint64_t>(std::ceil(ticks - 1e-6));
+}
+
 namespace {
 // ARGoS's CColor constants; the grey levels are round(255 k / 10).
 const std::vector<std::pair<std::string, Color>>& named_colors() {

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   double startup_timeout = 60;
   std::string log_level = "info";
   bool list = false;
+  bool fault_gate = false;
   app.add_flag("--list", list, "print the robot kinds, entities, sensors, actuators and media this world knows, "
                                "with their parameters and defaults, and exit");
   app.add_option("--scenario", scenario_path, "scenario file (.argos)");
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed (default: the scenario's)");
   app.add_option("--domain", domain, "DDS domain id");
   app.add_option("--startup-timeout", startup_timeout, "wall seconds to wait for all agents");
+  app.add_flag("--fault-gate", fault_gate,
+               "lockstep: before each tick with scheduled faults due, wait until the orchestrator (swarm run) "
+               "confirms it applied them (set by swarm run)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
   if (list) {
@@ -62,6 +66,7 @@ int main(int argc, char** argv) {
     options.domain = domain;
     options.out_dir = out_dir;
     options.startup_timeout = startup_timeout;
+    options.fault_gate = fault_gate;
     options.mode = scenario.cosim.mode;
     if (!mode.empty()) {
       auto parsed = swarm::scenario::time_mode_from_string(mode);

@@ -2,6 +2,7 @@
 
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <spdlog/spdlog.h>
+#include <swarm_control/swarm_controlPubSubTypes.h>
 #include <swarm_msgs/swarm_msgsPubSubTypes.h>
 
 #include <algorithm>
@@ -25,6 +26,7 @@
 #include "idl/participant.hpp"
 #include "idl/qos.hpp"
 #include "idl/topics.hpp"
+#include "world/server/fault_gate.hpp"
 #include "world/server/latency_histogram.hpp"
 #include "world/server/led_log.hpp"
 #include "world/server/network_link.hpp"
@@ -173,6 +175,8 @@ class CommandReader : private dds::DataReaderListener {
 using FootBotCommandReader = CommandReader<msg::FootBotCommand, msg::FootBotCommandPubSubType>;
 using EyeBotCommandReader = CommandReader<msg::EyeBotCommand, msg::EyeBotCommandPubSubType>;
 using StatusWriter = wire::Writer<msg::WorldStatus, msg::WorldStatusPubSubType>;
+using FaultGateWriter = wire::Writer<msg::FaultGate, msg::FaultGatePubSubType>;
+using FaultGateDoneReader = wire::Reader<msg::FaultGateDone, msg::FaultGateDonePubSubType>;
 
 AirframeMode to_airframe_mode(std::uint8_t mode) {
   switch (mode) {
@@ -275,6 +279,7 @@ class Server {
     }
     status_writer_ = std::make_unique<StatusWriter>(participant_, wire::world_status_topic(),
                                                     wire::status_writer_qos());
+    make_fault_gate();
   }
 
   ServerExit run(const std::atomic<bool>& stop) {
@@ -301,6 +306,8 @@ class Server {
         completed = true;
         break;
       }
+      // Scheduled faults of this tick happen before its readings go out (fault_gate.hpp).
+      if (!pass_fault_gate(stop)) break;
       const auto publish_start = Clock::now();
       const bool first_tick = world_.tick() == 0;
       publish_readings();
@@ -314,7 +321,7 @@ class Server {
       }
       wait_ms_total_ += seconds_between(wait_start, Clock::now()) * 1e3;
       // Stopped while waiting: the tick whose readings are out is not stepped, and nobody missed it.
-      if (stop) break;
+      if (stop || fatal_) break;
       if (first_tick) {
         startup_.first_tick_answered = seconds_between(run_start, Clock::now());
         startup_.first_tick_answered_epoch = epoch_seconds();
@@ -341,6 +348,10 @@ class Server {
     end_epoch_ = epoch_seconds();
     maybe_publish_status(true);
     write_result(completed);
+    if (fatal_) {
+      spdlog::error("{} (tick {})", *fatal_, world_.tick());
+      return ServerExit::Error;
+    }
     spdlog::info("{} at tick {} (simulated {:.1f} s in {:.2f} s wall, x{:.1f})",
                  completed ? "completed" : "stopped", world_.tick(), world_.time(), wall_seconds_,
                  wall_seconds_ > 0 ? world_.time() / wall_seconds_ : 0.0);
@@ -387,6 +398,141 @@ class Server {
     std::string out;
     for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
     return out;
+  }
+
+  // ---- the fault gate (lockstep; fault_gate.hpp) ------------------------------------------------------------
+  // The world loads the same scenario and seed as the orchestrator, so it knows the expanded schedule. Before a
+  // tick with faults due it asks the orchestrator over a reliable, transient-local topic pair
+  // (idl/swarm_control.idl) and waits for its answer, so that each fault has happened before the tick's readings
+  // go out. From then on the world acts on the schedule in simulated time only (silence, death, revival).
+  // Unscheduled faults (`swarm kill`, a kill -9 from outside) keep the wall-clock liveliness of update_liveness.
+  void make_fault_gate() {
+    if (options_.mode != TimeMode::Lockstep || scenario_.faults.empty()) return;
+    if (!options_.fault_gate) {
+      spdlog::warn("{} scheduled faults and no --fault-gate: in lockstep only `swarm run` applies them, so this "
+                   "run has none", scenario_.faults.size());
+      return;
+    }
+    std::vector<std::string> ids;
+    for (std::size_t i = 0; i < world_.robot_count(); ++i) ids.push_back(world_.robot(i).id);
+    gate_book_.emplace(scenario_.faults, scenario_.experiment.ticks_per_second, ids,
+                       scenario_.cosim.liveliness_timeout);
+    gate_writer_ = std::make_unique<FaultGateWriter>(participant_, wire::fault_gate_topic(), wire::control_writer_qos());
+    gate_done_reader_ = std::make_unique<FaultGateDoneReader>(
+        participant_, wire::fault_gate_done_topic(), wire::control_reader_qos(), [this](const msg::FaultGateDone& d) {
+          std::lock_guard<std::mutex> lock(gate_mutex_);
+          gate_done_ = d;
+          gate_answered_.notify_one();
+        });
+  }
+
+  // Barrier::mutex held, or the step loop (the only writer of the book).
+  bool gate_silent(std::size_t i) const { return gate_book_ && gate_book_->silent(i); }
+
+  std::vector<std::size_t> gate_reviving() const {
+    std::vector<std::size_t> out;
+    if (!gate_book_) return out;
+    for (std::size_t i = 0; i < world_.robot_count(); ++i) {
+      if (gate_book_->reviving(i)) out.push_back(i);
+    }
+    return out;
+  }
+
+  static std::string describe(const std::vector<GateFault>& faults) {
+    std::string out;
+    for (const GateFault& f : faults) {
+      out += (out.empty() ? "" : ", ") + std::string(scenario::to_string(f.action)) + " " + f.robot_id;
+    }
+    return out;
+  }
+
+  // False when the run must end here: stopped, or the gate failed (fatal_ says why).
+  bool pass_fault_gate(const std::atomic<bool>& stop) {
+    if (!gate_book_) return true;
+    const std::uint32_t tick = world_.tick();
+    const std::vector<GateFault> due = gate_book_->due(tick);
+    if (due.empty()) return true;
+    msg::FaultGate gate;
+    gate.tick(tick);
+    gate_writer_->write(gate);
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(options_.fault_gate_timeout));
+    msg::FaultGateDone done;
+    {
+      std::unique_lock<std::mutex> lock(gate_mutex_);
+      auto confirmed = [&] { return gate_done_ && gate_done_->tick() >= tick; };
+      while (!stop && !confirmed() && Clock::now() < deadline) {
+        // The stop flag is set from a signal handler, which cannot notify.
+        gate_answered_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
+      }
+      if (stop) return false;
+      if (!confirmed()) {
+        fatal_ = "fault gate of tick " + std::to_string(tick) + ": the orchestrator did not confirm within " +
+                 std::to_string(options_.fault_gate_timeout) + " s that it applied " + describe(due);
+        return false;
+      }
+      done = *gate_done_;
+    }
+    if (done.tick() != tick || done.applied() != gate_book_->applied() + due.size()) {
+      fatal_ = "fault gate of tick " + std::to_string(tick) + " (" + describe(due) + "): the orchestrator answered tick " +
+               std::to_string(done.tick()) + " with " + std::to_string(done.applied()) +
+               " faults applied in all, the world's schedule has " +
+               std::to_string(gate_book_->applied() + due.size()) + " (not the same scenario and seed?)";
+      return false;
+    }
+    const std::vector<bool> ok(done.ok().begin(), done.ok().end());
+    std::lock_guard<std::mutex> lock(barrier_.mutex);
+    // The gate belongs to the coming tick: what it does (an owner released) is recorded at it.
+    barrier_.tick = tick;
+    std::vector<GateEffect> effects;
+    try {
+      effects = gate_book_->apply(tick, ok);
+    } catch (const std::exception& e) {
+      fatal_ = e.what();
+      return false;
+    }
+    for (std::size_t f = 0; f < due.size(); ++f) {
+      const std::size_t i = due[f].robot;
+      CommandSlot& slot = barrier_.slots[i];
+      const char* action = scenario::to_string(due[f].action);
+      switch (effects[f]) {
+        case GateEffect::None:
+          spdlog::info("{}: scheduled {} at tick {} changes nothing here{}", due[f].robot_id, action, tick,
+                       ok[f] ? "" : " (the orchestrator could not apply it)");
+          break;
+        case GateEffect::Silenced:
+          slot.responsive = false;  // the barrier does not wait for it; its last command holds
+          slot.owing_since.reset();
+          spdlog::info("{}: agent {} by the fault schedule at tick {}; dead at tick {} unless revived",
+                       due[f].robot_id, action, tick, tick + gate_book_->dead_after_ticks());
+          break;
+        case GateEffect::Restarted:
+          // The old agent is gone: its successor must be able to claim the robot at once.
+          if (slot.owner.claimed) release_owner_locked(i, "was restarted by the fault schedule");
+          [[fallthrough]];
+        case GateEffect::Revived:
+          slot.responsive = true;  // waited for at this tick, with the start-up timeout (wait_lockstep)
+          slot.owing_since.reset();
+          spdlog::info("{}: agent {} by the fault schedule at tick {}; waiting for its answer", due[f].robot_id,
+                       effects[f] == GateEffect::Restarted ? "restarted" : "continued", tick);
+          break;
+      }
+    }
+    return true;
+  }
+
+  // Barrier::mutex held: a robot whose agent the schedule silenced is alive, and keeps its last command, until
+  // the liveliness timeout has passed in simulated time; then dead, as if it had stopped answering.
+  void update_scheduled_liveness(std::size_t i) {
+    if (!gate_book_->dead_by(i, world_.tick())) return;
+    if (barrier_.slots[i].owner.claimed) release_owner_locked(i, "was silenced by the fault schedule");
+    if (!world_.alive(i)) return;
+    world_.set_alive(i, false);
+    events_.push_back({{"tick", world_.tick()}, {"time", world_.time()}, {"robot", world_.robot(i).id},
+                       {"event", "dead"}});
+    spdlog::warn("{} is dead: silenced by the fault schedule {} ticks ago (tick {})", world_.robot(i).id,
+                 gate_book_->dead_after_ticks(), world_.tick());
   }
 
   // ---- publish ---------------------------------------------------------------------------------------------
@@ -497,6 +643,9 @@ class Server {
   CommandSlot* admit(std::size_t i, const dds::InstanceHandle_t& writer, const std::string& robot,
                      std::uint32_t tick, std::uint32_t agent_pid, std::optional<Rejection> content) {
     if (barrier_.closed) return nullptr;
+    // Killed or stopped by the schedule: nothing it sends counts until the gate revives it, so that a stopped
+    // agent's last gasp cannot make the run depend on the wall clock.
+    if (gate_silent(i)) return nullptr;
     CommandSlot& slot = barrier_.slots[i];
     auto reject = [&slot](Rejection why) -> CommandSlot* {
       ++slot.rejected;
@@ -577,6 +726,9 @@ class Server {
   void release_owner(std::size_t i, const dds::InstanceHandle_t& writer, const char* how) {
     std::lock_guard<std::mutex> lock(barrier_.mutex);
     if (barrier_.closed) return;
+    // Its agent was killed or stopped by the schedule: the owner is released at a tick the schedule fixes
+    // (death or restart, update_liveness and pass_fault_gate), not when DDS happens to notice.
+    if (gate_silent(i)) return;
     if (barrier_.slots[i].owner.claimed && barrier_.slots[i].owner.writer == writer) release_owner_locked(i, how);
   }
 
@@ -684,7 +836,11 @@ class Server {
     // asymmetric: the world may see an agent before that agent's writer sees the world), so tick 0 gets the
     // start-up timeout rather than the per-tick deadline.
     const bool first_tick = barrier_.tick == 0;
-    const double allowed = first_tick ? options_.startup_timeout : scenario_.cosim.tick_deadline;
+    // An agent the schedule continued or restarted at this tick is waited for like a starting one: the robot is
+    // alive again from this tick whatever the wall time (fault_gate.hpp).
+    const std::vector<std::size_t> reviving = gate_reviving();
+    const double allowed =
+        first_tick || !reviving.empty() ? options_.startup_timeout : scenario_.cosim.tick_deadline;
     const auto started = Clock::now();
     const Clock::time_point deadline =
         started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(allowed));
@@ -706,6 +862,15 @@ class Server {
       }
     }
     if (stop) return;  // the run ends here: the tick is not stepped, so nobody missed it
+    for (std::size_t i : reviving) {
+      if (!barrier_.answered_tick[i]) {
+        fatal_ = world_.robot(i).id + ": its agent, continued or restarted by the fault schedule at tick " +
+                 std::to_string(barrier_.tick) + ", did not answer within " +
+                 std::to_string(options_.startup_timeout) + " s";
+        return;
+      }
+      gate_book_->answered(i);
+    }
     // Whoever was waited for and did not answer missed this tick, and is not waited for again until it answers.
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
       CommandSlot& slot = barrier_.slots[i];
@@ -804,9 +969,16 @@ class Server {
     const auto now = Clock::now();
     std::lock_guard<std::mutex> lock(barrier_.mutex);
     for (std::size_t i = 0; i < barrier_.slots.size(); ++i) {
+      if (gate_silent(i)) {
+        update_scheduled_liveness(i);
+        continue;
+      }
       const CommandSlot& slot = barrier_.slots[i];
       const bool silent = slot.owing_since && seconds_between(*slot.owing_since, now) > scenario_.cosim.liveliness_timeout;
-      const bool lost = slot.liveliness_reported && slot.alive_writers == 0;
+      // Lockstep: an answer to this very tick is proof of life, whatever DDS says of the writers' liveliness
+      // (after a restart the old writer's loss and the new one's arrival are reported at wall-clock moments).
+      const bool answered_now = options_.mode == TimeMode::Lockstep && slot.last_tick == barrier_.tick;
+      const bool lost = slot.liveliness_reported && slot.alive_writers == 0 && !answered_now;
       const bool alive = slot.heard && !silent && !lost;
       const bool was_alive = world_.alive(i);
       // A dead owner cannot keep the robot from its replacement (one agent per robot, docs/wire.md).
@@ -877,6 +1049,9 @@ class Server {
   // Step loop: tick k's readings for robot i, through its sensor link.
   template <class SensorsMsg>
   void send_readings(std::size_t i, const SensorsMsg& out) {
+    // Killed or stopped by the schedule: nobody reads them, and a stopped agent must not find a backlog of
+    // them when it is continued (what it made of them would depend on the wall clock).
+    if (gate_silent(i)) return;
     NetworkLink<SensorsSample>& link = sensor_links_[i];
     if (!link.impaired()) {
       link.pass();
@@ -1231,6 +1406,13 @@ class Server {
   // Also filled by the listeners (under Barrier::mutex), so also declared before the readers: agents leaving at
   // shutdown still call them while the readers are being destroyed.
   std::vector<bool> owners_seen_;  // the robot has had an owner
+  // The fault gate (make_fault_gate): its book (changed by the step loop under Barrier::mutex), and the
+  // orchestrator's newest answer, filled by the reader's listener.
+  std::optional<FaultGateBook> gate_book_;
+  std::mutex gate_mutex_;
+  std::condition_variable gate_answered_;
+  std::optional<msg::FaultGateDone> gate_done_;
+  std::optional<std::string> fatal_;  // why the run failed (step loop only)
   nlohmann::json events_ = nlohmann::json::array();
   wire::Participant participant_;  // declared before the readers and writers it owns
   std::vector<std::unique_ptr<FootBotSensorsWriter>> foot_bot_writers_;
@@ -1238,6 +1420,8 @@ class Server {
   std::vector<std::unique_ptr<FootBotCommandReader>> foot_bot_readers_;
   std::vector<std::unique_ptr<EyeBotCommandReader>> eye_bot_readers_;
   std::unique_ptr<StatusWriter> status_writer_;
+  std::unique_ptr<FaultGateWriter> gate_writer_;          // lockstep with scheduled faults and --fault-gate
+  std::unique_ptr<FaultGateDoneReader> gate_done_reader_;
   // The readings of the current tick and how far they are out (realtime spreads them, reading_spread).
   std::size_t next_reading_ = 0;
   Clock::time_point readings_base_;

@@ -20,6 +20,10 @@ struct ServerOptions {
   std::string out_dir = ".";     // poses.csv and world_result.json go here
   double startup_timeout = 60;   // wall s to wait for every agent to connect
   double status_period = 0.25;   // wall s between WorldStatus samples
+  // Lockstep: stop at the fault gate (fault_gate.hpp) of every tick with scheduled faults due, until the
+  // orchestrator confirms it applied them. `swarm run` sets it; a world started by hand has nobody to apply them.
+  bool fault_gate = false;
+  double fault_gate_timeout = 10;  // wall s to wait for that confirmation before the run fails
 };
 
 enum class ServerExit : int { Completed = 0, Error = 1, AgentsMissing = 3, Interrupted = 130 };
