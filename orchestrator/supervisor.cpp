@@ -31,20 +31,23 @@ AgentEntry* Supervisor::find(const std::string& robot) {
 void Supervisor::reap() {
   for (std::size_t index : processes_.poll()) {
     for (const auto& agent : agents_) {
-      if (agent.child != index) continue;
-      const Child& c = processes_.child(index);
-      const std::string how = (c.exit->signaled ? "signal " : "code ") + std::to_string(c.exit->code);
-      exits_.push_back({{"robot", agent.robot}, {"pid", c.pid}, {"exit", how}, {"wall_time", wall()},
-                        {"time", have_status_ ? latest_.time() : 0.0}});
-      // Killed at a moment the world fixed (lockstep fault gate): dated by it, not by when the exit was seen.
-      if (const auto at = killed_at_.find(c.pid); at != killed_at_.end()) {
-        exits_.back()["time"] = at->second.time;
-        exits_.back()["tick"] = at->second.tick;
-      }
-      spdlog::warn("agent {} (pid {}) exited ({}); see {}", agent.robot, c.pid, how, c.log_path);
-      if (c.exit->signaled || c.exit->code != 0) wire::clean_stale_shm({c.pid});  // as unclean_exit_pids()
+      if (agent.child == index) record_exit(agent.robot, index);
     }
   }
+}
+
+void Supervisor::record_exit(const std::string& robot, std::size_t index) {
+  const Child& c = processes_.child(index);
+  const std::string how = (c.exit->signaled ? "signal " : "code ") + std::to_string(c.exit->code);
+  exits_.push_back({{"robot", robot}, {"pid", c.pid}, {"exit", how}, {"wall_time", wall()},
+                    {"time", have_status_ ? latest_.time() : 0.0}});
+  // Killed at a moment the world fixed (lockstep fault gate): dated by it, not by when the exit was seen.
+  if (const auto at = killed_at_.find(c.pid); at != killed_at_.end()) {
+    exits_.back()["time"] = at->second.time;
+    exits_.back()["tick"] = at->second.tick;
+  }
+  spdlog::warn("agent {} (pid {}) exited ({}); see {}", robot, c.pid, how, c.log_path);
+  if (c.exit->signaled || c.exit->code != 0) wire::clean_stale_shm({c.pid});  // as unclean_exit_pids()
 }
 
 void Supervisor::observe(const swarm_msgs::msg::WorldStatus& status) {
@@ -83,10 +86,10 @@ nlohmann::json Supervisor::apply(const std::string& action, const std::string& r
         processes_.signal(agent->child, SIGKILL);
         processes_.wait(agent->child, std::chrono::milliseconds(2000));
       }
+      // wait() collected the exit itself, so reap()'s poll would never report it: recorded here. (In lockstep
+      // an agent killed at one gate can be restarted at the next before the watch loop reaped it.)
+      if (processes_.child(agent->child).exit) record_exit(robot, agent->child);
       reap();
-      if (const auto& exit = processes_.child(agent->child).exit; exit && exit->signaled) {
-        wire::clean_stale_shm({pid});
-      }
     }
     ++agent->restarts;
     agent->stopped = false;

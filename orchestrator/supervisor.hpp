@@ -57,6 +57,7 @@ class Supervisor {
 
  private:
   AgentEntry* find(const std::string& robot);
+  void record_exit(const std::string& robot, std::size_t index);  // its exit is known
   nlohmann::json status() const;
   double wall() const;
 

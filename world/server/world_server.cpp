@@ -505,7 +505,8 @@ class Server {
           slot.responsive = false;  // the barrier does not wait for it; its last command holds
           slot.owing_since.reset();
           spdlog::info("{}: agent {} by the fault schedule at tick {}; dead at tick {} unless revived",
-                       due[f].robot_id, action, tick, tick + gate_book_->dead_after_ticks());
+                       due[f].robot_id, due[f].action == scenario::FaultAction::Kill ? "killed" : "stopped", tick,
+                       tick + gate_book_->dead_after_ticks());
           break;
         case GateEffect::Restarted:
           // The old agent is gone: its successor must be able to claim the robot at once.

@@ -1,0 +1,147 @@
+// Scheduled faults in lockstep, with real processes: the world stops at its fault gate before each tick with
+// faults due (world/server/fault_gate.hpp), so each fault happens at its tick however fast the world runs, and a
+// rerun with the same seed is identical, faults included. The thesis with fb3's agent killed at 10 s and
+// restarted at 20 s, and fb1's stopped at 15 s and continued at 25 s; liveliness_timeout 1 s at 10 ticks/s.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "orchestrator/trajectory.hpp"
+#include "swarm_cli.hpp"
+
+namespace swarm::testing {
+namespace {
+
+std::string thesis_with_faults(const std::string& dir) {
+  std::string text = read_file(source("experiments/thesis.argos"));
+  const std::string anchor = "</cosimulation>";
+  const auto at = text.find(anchor);
+  if (at == std::string::npos) throw std::runtime_error("thesis.argos has no <cosimulation>");
+  text.insert(at, R"(<faults>
+      <fault time="10" action="kill" robot="fb3"/>
+      <fault time="15" action="stop" robot="fb1"/>
+      <fault time="20" action="restart" robot="fb3"/>
+      <fault time="25" action="cont" robot="fb1"/>
+    </faults>
+  )");
+  const std::string path = dir + "/thesis_lockstep_faults.argos";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// What must be the same in two runs of one seed: all but the wall-clock moments and the process ids.
+nlohmann::json without_wall_clock(const nlohmann::json& j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [key, value] : j.items()) {
+      if (key != "wall_time" && key != "pid") out[key] = without_wall_clock(value);
+    }
+    return out;
+  }
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : j) out.push_back(without_wall_clock(v));
+    return out;
+  }
+  return j;
+}
+
+// The first tick of `event` for `robot` in world_result.json's events, or -1.
+long long first_event(const nlohmann::json& events, const std::string& robot, const std::string& event) {
+  for (const auto& e : events) {
+    if (e["robot"] == robot && e["event"] == event) return e["tick"].get<long long>();
+  }
+  return -1;
+}
+
+struct RunResult {
+  std::string out;
+  nlohmann::json summary, world;
+  std::string poses;
+};
+
+RunResult run_once(const std::string& name, const std::string& scenario, int domain) {
+  RunResult run;
+  run.out = fresh_dir(name);
+  const auto shm_before = shm_files();
+  const CliResult r = run_swarm({"run", scenario, "--out", run.out, "--duration", "40", "--mode", "lockstep",
+                                 "--domain", std::to_string(domain), "--quiet"},
+                                run.out + "/swarm.log", std::chrono::seconds(240));
+  EXPECT_EQ(r.exit_code, 0) << r.output << read_file(run.out + "/logs/world.log");
+  const std::string summary_text = read_file(run.out + "/summary.json");
+  for (const auto& f : stale_shm(shm_before, process_pids(summary_text))) ADD_FAILURE() << "stale /dev/shm/" << f;
+  run.summary = nlohmann::json::parse(summary_text);
+  run.world = nlohmann::json::parse(read_file(run.out + "/world_result.json"));
+  run.poses = read_file(run.out + "/poses.csv");
+  return run;
+}
+
+TEST(LockstepFaults, ScheduledFaultsHappenAtTheirTickAndARerunIsIdentical) {
+  const std::string dir = fresh_dir("lockstep_faults");
+  const std::string scenario = thesis_with_faults(dir);
+  const int domain = test_domain(31);
+  const RunResult first = run_once("lockstep_faults_1", scenario, domain);
+  ASSERT_FALSE(HasFailure());
+
+  EXPECT_TRUE(first.summary["completed"].get<bool>());
+  EXPECT_EQ(first.summary["ticks"], 400);
+  // Nobody missed the barrier: this is the seed's deterministic run.
+  EXPECT_EQ(first.summary["messages"]["missed_commands"], 0);
+
+  // Every fault was applied at its tick, in schedule order.
+  const auto& injected = first.summary["faults"]["injected"];
+  ASSERT_EQ(injected.size(), 4u) << injected.dump();
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"kill", "fb3"}, {"stop", "fb1"}, {"restart", "fb3"}, {"cont", "fb1"}};
+  const std::vector<int> ticks = {100, 150, 200, 250};
+  for (std::size_t f = 0; f < expected.size(); ++f) {
+    EXPECT_EQ(injected[f]["action"], expected[f].first) << f;
+    EXPECT_EQ(injected[f]["robot"], expected[f].second) << f;
+    EXPECT_EQ(injected[f]["source"], "schedule") << f;
+    EXPECT_EQ(injected[f]["tick"], ticks[f]) << f;
+    EXPECT_DOUBLE_EQ(injected[f]["time"].get<double>(), ticks[f] / 10.0) << f;
+  }
+  // The killed agent's exit is dated by its fault's tick, not by when the orchestrator saw it.
+  const auto& exits = first.summary["faults"]["agent_exits"];
+  ASSERT_EQ(exits.size(), 1u) << exits.dump();
+  EXPECT_EQ(exits[0]["robot"], "fb3");
+  EXPECT_EQ(exits[0]["tick"], 100);
+
+  // Dead exactly one liveliness timeout (1 s = 10 ticks) of simulated time after the kill or stop, alive again
+  // at the restart or cont; nobody else died.
+  const auto& events = first.world["events"];
+  EXPECT_EQ(first_event(events, "fb3", "dead"), 110) << events.dump();
+  EXPECT_EQ(first_event(events, "fb3", "alive"), 200) << events.dump();
+  EXPECT_EQ(first_event(events, "fb1", "dead"), 160) << events.dump();
+  EXPECT_EQ(first_event(events, "fb1", "alive"), 250) << events.dump();
+  for (const auto& e : events) {
+    if (e["event"] == "dead") {
+      EXPECT_TRUE(e["robot"] == "fb3" || e["robot"] == "fb1") << e.dump();
+    }
+  }
+  // poses.csv agrees, and both robots end alive.
+  const orchestrator::Trajectories t = orchestrator::read_poses_csv(first.out + "/poses.csv");
+  auto alive_at = [&t](const std::string& robot, double time) {
+    for (const auto& r : t.by_robot.at(robot)) {
+      if (r.time >= time - 1e-9) return r.alive;
+    }
+    return t.by_robot.at(robot).back().alive;
+  };
+  EXPECT_TRUE(alive_at("fb3", 10.9));
+  EXPECT_FALSE(alive_at("fb3", 11.1));
+  EXPECT_FALSE(alive_at("fb3", 19.9));
+  EXPECT_TRUE(alive_at("fb3", 20.1));
+  EXPECT_FALSE(alive_at("fb1", 16.1));
+  EXPECT_TRUE(alive_at("fb1", 25.1));
+  for (const auto& r : first.world["robots"]) EXPECT_TRUE(r["alive"].get<bool>()) << r["id"];
+
+  // The same seed again: the same trajectories to the byte, and the same faults.
+  const RunResult second = run_once("lockstep_faults_2", scenario, domain);
+  ASSERT_FALSE(HasFailure());
+  EXPECT_TRUE(first.poses == second.poses) << "poses.csv differ: " << first.out << " " << second.out;
+  EXPECT_EQ(without_wall_clock(first.summary["faults"]), without_wall_clock(second.summary["faults"]));
+}
+
+}  // namespace
+}  // namespace swarm::testing
