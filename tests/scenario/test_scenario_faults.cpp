@@ -187,5 +187,32 @@ TEST(ScenarioNetwork, ErrorsNameTheAttribute) {
   EXPECT_NE(e.find("link@jitter"), std::string::npos) << e;
 }
 
+// ---- fault_tick: the tick a fault applies at in lockstep ---------------------------------------------------
+TEST(FaultTick, IsTheFirstTickAtOrAfterTheFaultsTime) {
+  EXPECT_EQ(fault_tick(10.0, 10), 100u);
+  EXPECT_EQ(fault_tick(10.01, 10), 101u);   // between ticks: the next one
+  EXPECT_EQ(fault_tick(10.09, 10), 101u);
+  EXPECT_EQ(fault_tick(0.0, 10), 0u);
+  EXPECT_EQ(fault_tick(0.5, 1), 1u);
+  EXPECT_EQ(fault_tick(2.5, 1000), 2500u);
+  EXPECT_EQ(fault_tick(1e7, 1000), 10'000'000'000ull);  // the schema's limits do not overflow
+}
+
+TEST(FaultTick, DecimalTimesLandOnTheirTickDespiteBinaryRounding) {
+  // 0.3 * 10 is 3.0000000000000004 in binary: a plain ceil would say tick 4.
+  EXPECT_EQ(fault_tick(0.3, 10), 3u);
+  EXPECT_EQ(fault_tick(0.7, 10), 7u);
+  EXPECT_EQ(fault_tick(2.3, 10), 23u);
+  EXPECT_EQ(fault_tick(0.15, 20), 3u);
+  // Every decimal tenth at 10 ticks/s, up to an hour.
+  for (int k = 0; k <= 36000; ++k) ASSERT_EQ(fault_tick(k / 10.0, 10), static_cast<std::uint64_t>(k)) << k;
+}
+
+TEST(FaultTick, OfTheThesisLivelinessTimeout) {
+  // The dead tick of a silenced agent is fault tick + fault_tick(liveliness_timeout): 1 s at 10 ticks/s.
+  EXPECT_EQ(fault_tick(1.0, 10), 10u);
+  EXPECT_EQ(fault_tick(0.25, 10), 3u);  // a timeout between ticks rounds up: never dead early
+}
+
 }  // namespace
 }  // namespace swarm::scenario
