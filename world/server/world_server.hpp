@@ -4,6 +4,8 @@
 //
 //   lockstep: publish readings(k) -> wait for every responsive agent's command(k), up to the tick deadline
 //             -> apply -> World::step() -> k+1.  Reruns with the same seed are bit-identical.
+//             Scheduled faults (<cosimulation><faults>) happen at their tick: before a tick with faults due the
+//             world waits at the fault gate until the orchestrator has applied them (fault_gate.hpp).
 //   realtime: the world steps on the wall clock; whatever commands arrived by then are applied; late ones
 //             are late and counted.
 #include <atomic>
