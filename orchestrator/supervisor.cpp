@@ -6,6 +6,7 @@
 #include <swarm_control/swarm_controlPubSubTypes.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -39,13 +40,20 @@ void Supervisor::reap() {
 void Supervisor::record_exit(const std::string& robot, std::size_t index) {
   const Child& c = processes_.child(index);
   const std::string how = (c.exit->signaled ? "signal " : "code ") + std::to_string(c.exit->code);
-  exits_.push_back({{"robot", robot}, {"pid", c.pid}, {"exit", how}, {"wall_time", wall()},
-                    {"time", have_status_ ? latest_.time() : 0.0}});
+  nlohmann::json exit = {{"robot", robot}, {"pid", c.pid}, {"exit", how}, {"wall_time", wall()},
+                         {"time", have_status_ ? latest_.time() : 0.0}};
   // Killed at a moment the world fixed (lockstep fault gate): dated by it, not by when the exit was seen.
   if (const auto at = killed_at_.find(c.pid); at != killed_at_.end()) {
-    exits_.back()["time"] = at->second.time;
-    exits_.back()["tick"] = at->second.tick;
+    exit["time"] = at->second.time;
+    exit["tick"] = at->second.tick;
   }
+  // In order of (time, robot), not of reaping: in lockstep two agents killed at nearby ticks are reaped in an
+  // order the wall clock decides. (Reaping order is time order anyway when the status dates the exits.)
+  auto later = [&exit](const nlohmann::json& e) {
+    const double t = e["time"].get<double>(), u = exit["time"].get<double>();
+    return t > u || (t == u && e["robot"].get<std::string>() > exit["robot"].get<std::string>());
+  };
+  exits_.insert(std::find_if(exits_.begin(), exits_.end(), later), std::move(exit));
   spdlog::warn("agent {} (pid {}) exited ({}); see {}", robot, c.pid, how, c.log_path);
   if (c.exit->signaled || c.exit->code != 0) wire::clean_stale_shm({c.pid});  // as unclean_exit_pids()
 }
@@ -64,7 +72,7 @@ nlohmann::json Supervisor::apply(const std::string& action, const std::string& r
   std::string message;
   if (action == "kill") {
     if (!running) return {{"ok", false}, {"message", robot + " is not running"}};
-    if (at) killed_at_[pid] = *at;
+    if (at) killed_at_.emplace(pid, *at);  // the first fault that killed it dates its exit
     processes_.signal(agent->child, SIGKILL);
     message = robot + ": killed (pid " + std::to_string(pid) + ")";
   } else if (action == "stop") {
@@ -79,7 +87,7 @@ nlohmann::json Supervisor::apply(const std::string& action, const std::string& r
     message = robot + ": continued (pid " + std::to_string(pid) + ")";
   } else if (action == "restart") {
     if (running) {
-      if (at) killed_at_[pid] = *at;
+      if (at) killed_at_.emplace(pid, *at);  // the first fault that killed it dates its exit
       processes_.signal(agent->child, SIGCONT);
       processes_.signal(agent->child, SIGTERM);
       if (!processes_.wait(agent->child, std::chrono::milliseconds(2000))) {
