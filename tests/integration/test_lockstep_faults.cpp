@@ -8,26 +8,29 @@
 #include <nlohmann/json.hpp>
 
 #include "orchestrator/trajectory.hpp"
+#include "scenario/scenario.hpp"
 #include "swarm_cli.hpp"
 
 namespace swarm::testing {
 namespace {
 
-std::string thesis_with_faults(const std::string& dir) {
+std::string thesis_with(const std::string& dir, const std::string& name, const std::string& faults) {
   std::string text = read_file(source("experiments/thesis.argos"));
   const std::string anchor = "</cosimulation>";
   const auto at = text.find(anchor);
   if (at == std::string::npos) throw std::runtime_error("thesis.argos has no <cosimulation>");
-  text.insert(at, R"(<faults>
+  text.insert(at, "<faults>" + faults + "</faults>\n");
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string thesis_with_faults(const std::string& dir) {
+  return thesis_with(dir, "thesis_lockstep_faults.argos", R"(
       <fault time="10" action="kill" robot="fb3"/>
       <fault time="15" action="stop" robot="fb1"/>
       <fault time="20" action="restart" robot="fb3"/>
-      <fault time="25" action="cont" robot="fb1"/>
-    </faults>
-  )");
-  const std::string path = dir + "/thesis_lockstep_faults.argos";
-  std::ofstream(path) << text;
-  return path;
+      <fault time="25" action="cont" robot="fb1"/>)");
 }
 
 // What must be the same in two runs of one seed: all but the wall-clock moments and the process ids.
@@ -61,11 +64,11 @@ struct RunResult {
   std::string poses;
 };
 
-RunResult run_once(const std::string& name, const std::string& scenario, int domain) {
+RunResult run_once(const std::string& name, const std::string& scenario, int domain, const std::string& duration = "40") {
   RunResult run;
   run.out = fresh_dir(name);
   const auto shm_before = shm_files();
-  const CliResult r = run_swarm({"run", scenario, "--out", run.out, "--duration", "40", "--mode", "lockstep",
+  const CliResult r = run_swarm({"run", scenario, "--out", run.out, "--duration", duration, "--mode", "lockstep",
                                  "--domain", std::to_string(domain), "--quiet"},
                                 run.out + "/swarm.log", std::chrono::seconds(240));
   EXPECT_EQ(r.exit_code, 0) << r.output << read_file(run.out + "/logs/world.log");
@@ -138,6 +141,35 @@ TEST(LockstepFaults, ScheduledFaultsHappenAtTheirTickAndARerunIsIdentical) {
 
   // The same seed again: the same trajectories to the byte, and the same faults.
   const RunResult second = run_once("lockstep_faults_2", scenario, domain);
+  ASSERT_FALSE(HasFailure());
+  EXPECT_TRUE(first.poses == second.poses) << "poses.csv differ: " << first.out << " " << second.out;
+  EXPECT_EQ(without_wall_clock(first.summary["faults"]), without_wall_clock(second.summary["faults"]));
+}
+
+// Chaos (faults drawn from the seed) over the whole run: each fault at its own tick, not all at the last one as
+// when the orchestrator fired them from a status that a lockstep world outran; and again identical on a rerun.
+TEST(LockstepFaults, ChaosFaultsHappenAtTheirTicksAndARerunIsIdentical) {
+  const std::string dir = fresh_dir("lockstep_chaos");
+  const std::string path = thesis_with(dir, "thesis_lockstep_chaos.argos", R"(
+      <chaos action="kill" rate="0.15" start="5" end="50" restart_after="3"/>
+      <chaos action="stop" rate="0.1" start="5" end="50" restart_after="2"/>)");
+  const scenario::Scenario expanded = scenario::load_scenario(path);
+  ASSERT_GE(expanded.faults.size(), 6u) << "the seed draws too few faults to test anything";
+  const int domain = test_domain(33);
+  const RunResult first = run_once("lockstep_chaos_1", path, domain, "60");
+  ASSERT_FALSE(HasFailure());
+  EXPECT_TRUE(first.summary["completed"].get<bool>());
+  EXPECT_EQ(first.summary["messages"]["missed_commands"], 0);
+  const auto& injected = first.summary["faults"]["injected"];
+  ASSERT_EQ(injected.size(), expanded.faults.size()) << injected.dump();
+  for (std::size_t f = 0; f < expanded.faults.size(); ++f) {
+    EXPECT_EQ(injected[f]["robot"], expanded.faults[f].robot) << f;
+    EXPECT_EQ(injected[f]["action"], scenario::to_string(expanded.faults[f].action)) << f;
+    EXPECT_EQ(injected[f]["source"], "chaos") << f;
+    EXPECT_EQ(injected[f]["tick"].get<std::uint64_t>(), scenario::fault_tick(expanded.faults[f].time, 10)) << f;
+  }
+
+  const RunResult second = run_once("lockstep_chaos_2", path, domain, "60");
   ASSERT_FALSE(HasFailure());
   EXPECT_TRUE(first.poses == second.poses) << "poses.csv differ: " << first.out << " " << second.out;
   EXPECT_EQ(without_wall_clock(first.summary["faults"]), without_wall_clock(second.summary["faults"]));
