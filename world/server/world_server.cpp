@@ -469,7 +469,7 @@ class Server {
       if (stop) return false;
       if (!confirmed()) {
         fatal_ = "fault gate of tick " + std::to_string(tick) + ": the orchestrator did not confirm within " +
-                 std::to_string(options_.fault_gate_timeout) + " s that it applied " + describe(due);
+                 fmt::format("{:g}", options_.fault_gate_timeout) + " s that it applied " + describe(due);
         return false;
       }
       done = *gate_done_;
@@ -867,7 +867,7 @@ class Server {
       if (!barrier_.answered_tick[i]) {
         fatal_ = world_.robot(i).id + ": its agent, continued or restarted by the fault schedule at tick " +
                  std::to_string(barrier_.tick) + ", did not answer within " +
-                 std::to_string(options_.startup_timeout) + " s";
+                 fmt::format("{:g}", options_.startup_timeout) + " s";
         return;
       }
       gate_book_->answered(i);
