@@ -24,3 +24,5 @@ swarm_add_test(test_world_restart SOURCES test_world_restart.cpp LIBS swarm_orch
 add_dependencies(test_world_restart swarm swarm_world swarm_agent)
 swarm_add_test(test_stray_readings SOURCES test_stray_readings.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
 add_dependencies(test_stray_readings swarm swarm_world swarm_agent)
+swarm_add_test(test_lockstep_faults SOURCES test_lockstep_faults.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 600 SERIAL)
+add_dependencies(test_lockstep_faults swarm swarm_world swarm_agent)

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   std::string run_token;
   bool list = false;
+  bool fault_gate = false;
   app.add_flag("--list", list, "print the robot kinds, entities, sensors, actuators and media this world knows, "
                                "with their parameters and defaults, and exit");
   app.add_option("--scenario", scenario_path, "scenario file (.argos)");
@@ -43,6 +44,9 @@ int main(int argc, char** argv) {
   app.add_option("--run-token", run_token,
                  "hex token of the run, announced in discovery: agents given the same --run-token take readings "
                  "only from this world (docs/wire.md, \"Whose readings an agent takes\")");
+  app.add_flag("--fault-gate", fault_gate,
+               "lockstep: before each tick with scheduled faults due, wait until the orchestrator (swarm run) "
+               "confirms it applied them (set by swarm run)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   CLI11_PARSE(app, argc, argv);
   if (list) {
@@ -76,6 +80,7 @@ int main(int argc, char** argv) {
     options.out_dir = out_dir;
     options.startup_timeout = startup_timeout;
     if (token) options.participant_user_data = swarm::wire::world_user_data(*token);
+    options.fault_gate = fault_gate;
     options.mode = scenario.cosim.mode;
     if (!mode.empty()) {
       auto parsed = swarm::scenario::time_mode_from_string(mode);
