@@ -8,6 +8,7 @@ add_library(swarm_orchestration STATIC
   summary.cpp
   timeline.cpp
   report.cpp
+  domain_lock.cpp
   run.cpp)
 target_include_directories(swarm_orchestration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_orchestration PUBLIC swarm_scenario swarm_controllers swarm_wire

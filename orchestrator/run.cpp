@@ -7,7 +7,9 @@
 
 #include <csignal>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +23,7 @@
 #include "idl/shm_cleanup.hpp"
 #include "idl/topics.hpp"
 #include "orchestrator/control.hpp"
+#include "orchestrator/domain_lock.hpp"
 #include "orchestrator/process.hpp"
 #include "orchestrator/report.hpp"
 #include "orchestrator/supervisor.hpp"
@@ -41,9 +44,13 @@ struct BadInput : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Every robot's controller exists, drives the robot's kind, and accepts its parameters.
+// Every robot's controller exists, drives the robot's kind, accepts its parameters, and can drive that robot
+// (ControllerInfo::check_robot: a constraint the agent would otherwise only find at start-up, and exit on).
 void validate_controllers(const scenario::Scenario& s) {
-  for (const auto& robot : s.robots) {
+  std::string refused;         // the first robot a controller cannot drive, as the error line
+  std::size_t more_refused = 0;
+  for (std::size_t position = 0; position < s.robots.size(); ++position) {
+    const scenario::RobotDef& robot = s.robots[position];
     const scenario::ControllerDef* def = s.find_controller(robot.controller);
     if (def == nullptr) throw BadInput(s.file + ": robot '" + robot.id + "': no controller '" + robot.controller + "'");
     const agent::ControllerInfo* info = agent::find_controller(def->name);
@@ -58,19 +65,61 @@ void validate_controllers(const scenario::Scenario& s) {
       throw BadInput(s.file + ": robot '" + robot.id + "' is a " + scenario::to_string(robot.kind) +
                      " but controller '" + def->name + "' drives " + (foot_bot ? "eye-bots" : "foot-bots"));
     }
+    agent::RobotPlan plan;
     try {
-      agent::resolve_params(*info, def->params);
+      plan.params = agent::resolve_params(*info, def->params);
     } catch (const agent::ParameterError& e) {
       throw BadInput(s.file + ": controller '" + def->id + "': " + e.what());
     }
+    plan.robot_id = robot.id;
+    plan.position = position;
+    plan.robot_count = s.robots.size();
+    try {
+      agent::check_robot(*info, plan);
+    } catch (const agent::ParameterError& e) {
+      if (refused.empty()) {
+        refused = s.file + ": robot '" + robot.id + "': controller '" + def->name + "' cannot drive it: " + e.what();
+      } else {
+        ++more_refused;
+      }
+    }
   }
+  // One line still, but a 1,000-robot scenario learns how many robots are refused, not only the first.
+  if (more_refused > 0) refused += " (and " + std::to_string(more_refused) + " more robots)";
+  if (!refused.empty()) throw BadInput(refused);
 }
 
-int pick_domain(const RunOptions& options) {
-  if (options.domain) return *options.domain;
-  if (std::getenv("SWARM_DOMAIN") != nullptr) return wire::default_domain();
-  // Concurrent runs on one host must not hear each other: spread them over domains 10..209 by pid.
-  return 10 + static_cast<int>(::getpid() % 200);
+// The run's DDS domain, held until the run ends (domain_lock.hpp): --domain, else SWARM_DOMAIN, else the first
+// free one of kFirstRunDomain..kLastRunDomain. A given domain another run holds is refused, not shared: two runs
+// in one domain would hear each other's robots.
+DomainLock pick_domain(const RunOptions& options) {
+  std::optional<int> given = options.domain;
+  std::string source = "--domain";
+  if (!given) {
+    if (const char* env = std::getenv("SWARM_DOMAIN")) {
+      source = "SWARM_DOMAIN";
+      char* end = nullptr;
+      errno = 0;
+      const long value = std::strtol(env, &end, 10);
+      if (*env == '\0' || *end != '\0' || errno != 0 || value < 0 || value > kMaxDomain) {
+        throw BadInput("SWARM_DOMAIN '" + std::string(env) + "' is not a DDS domain id (0.." +
+                       std::to_string(kMaxDomain) + ")");
+      }
+      given = static_cast<int>(value);
+    }
+  }
+  try {
+    if (!given) return DomainLock::first_free(kDomainLockDir, kFirstRunDomain, kLastRunDomain);
+    if (*given < 0 || *given > kMaxDomain) {
+      throw BadInput(source + " " + std::to_string(*given) + " is not a DDS domain id (0.." +
+                     std::to_string(kMaxDomain) + ")");
+    }
+    return DomainLock::exactly(kDomainLockDir, *given);
+  } catch (const DomainUnavailable& e) {
+    throw BadInput(given ? source + " " + std::to_string(*given) + ": " + e.what() +
+                               "; give another, or none for a free one"
+                         : std::string(e.what()));
+  }
 }
 
 std::string format_number(double v) {
@@ -188,6 +237,15 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     std::cerr << "swarm: error: --discovery '" << options.discovery << "' (allowed: simple, server)\n";
     return 2;
   }
+  // Taken before anything in the output directory changes: a refused run leaves the previous one's files.
+  std::optional<DomainLock> domain_lock;
+  try {
+    domain_lock = pick_domain(options);
+  } catch (const std::exception& e) {
+    std::cerr << "swarm: error: " << e.what() << "\n";
+    return 2;
+  }
+  const int domain = domain_lock->domain();
   std::error_code ec;
   fs::create_directories(options.out_dir + "/logs", ec);
   if (ec) {
@@ -199,7 +257,6 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   fs::remove(options.out_dir + "/summary.json", ec);
   fs::remove(options.out_dir + "/metrics.csv", ec);
 
-  const int domain = pick_domain(options);
   const std::string mode = options.mode ? *options.mode : scenario::to_string(scenario.cosim.mode);
   const std::uint64_t seed = scenario.experiment.random_seed;
   const std::string scenario_path = fs::absolute(options.scenario_path).string();
