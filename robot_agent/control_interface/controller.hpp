@@ -1,6 +1,7 @@
 #pragma once
 // A robot controller: readings in, actions out, once per tick. Pure, apart from its own memory: it must not
 // read the wall clock (time comes from the readings) and seeds any randomness from the seed it is given.
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -49,11 +50,23 @@ struct ParamInfo {
   std::string doc;
 };
 
+// A robot a controller is to drive, as the scenario describes it before any process starts: what a controller
+// can check up front (ControllerInfo::check_robot) instead of failing in its agent at start-up.
+struct RobotPlan {
+  std::string robot_id;                   // e.g. "fb300"
+  std::size_t position = 0;               // its place among the scenario's robots, 0-based
+  std::size_t robot_count = 0;            // robots in the scenario, of every kind
+  std::map<std::string, double> params;   // resolved (resolve_params): every parameter, defaults filled in
+};
+
 struct ControllerInfo {
   std::string name;
   Kind kind;
   std::string description;
   std::vector<ParamInfo> params;
+  // Throws ParameterError, one line naming the constraint (without the robot's id: the caller names it), if
+  // this controller cannot drive `robot`. Empty: it drives any robot of its kind.
+  std::function<void(const RobotPlan& robot)> check_robot;
   std::function<std::unique_ptr<FootBotController>(const Params&, const ControllerContext&)> make_foot_bot;
   std::function<std::unique_ptr<EyeBotController>(const Params&, const ControllerContext&)> make_eye_bot;
 };
@@ -65,5 +78,8 @@ const ControllerInfo* find_controller(const std::string& name);
 // Reads params against `info`: unknown names, non-numbers, NaN/inf and out-of-range values throw
 // ParameterError with one line naming the parameter and its allowed range. Missing ones take the default.
 std::map<std::string, double> resolve_params(const ControllerInfo& info, const Params& params);
+
+// info.check_robot(robot) if info has one: throws ParameterError if the controller cannot drive the robot.
+void check_robot(const ControllerInfo& info, const RobotPlan& robot);
 
 }  // namespace swarm::agent

@@ -127,20 +127,35 @@ inline std::optional<MotionState> decode_motion(const RabPayload& payload) {
   return motion;
 }
 
-// The index a robot announces: the trailing decimal digits of its id ("fb2" -> 2, "eb10" -> 10).
-inline int robot_index(const std::string& robot_id) {
+// Why robot_id gives no index the protocol can carry, or "" if it gives one.
+inline std::string index_problem(const std::string& robot_id) {
   std::size_t first = robot_id.size();
   while (first > 0 && std::isdigit(static_cast<unsigned char>(robot_id[first - 1]))) --first;
   const std::string digits = robot_id.substr(first);
-  if (digits.empty()) {
-    throw ParameterError("robot id '" + robot_id +
-                         "' has no trailing digits: the range-and-bearing protocol needs an index (e.g. fb2)");
-  }
+  if (digits.empty()) return "its id has no trailing digits: the range-and-bearing protocol needs an index (e.g. fb2)";
   if (digits.size() > 3 || std::stoi(digits) > kMaxIndex) {
-    throw ParameterError("robot id '" + robot_id + "': index " + digits + " does not fit the one-byte " +
-                         "range-and-bearing index (0.." + std::to_string(kMaxIndex) + ")");
+    return "index " + digits + " does not fit the one-byte range-and-bearing index (0.." +
+           std::to_string(kMaxIndex) + ")";
   }
-  return std::stoi(digits);
+  return "";
+}
+
+// The index a robot announces: the trailing decimal digits of its id ("fb2" -> 2, "eb10" -> 10).
+inline int robot_index(const std::string& robot_id) {
+  const std::string problem = index_problem(robot_id);
+  if (!problem.empty()) {
+    throw ParameterError("robot id '" + robot_id + "': " + problem);
+  }
+  std::size_t first = robot_id.size();
+  while (first > 0 && std::isdigit(static_cast<unsigned char>(robot_id[first - 1]))) --first;
+  return std::stoi(robot_id.substr(first));
+}
+
+// ControllerInfo::check_robot of every controller that speaks this protocol: its index must fit the one byte,
+// checked when the scenario is validated rather than by the agent, which could only exit at start-up.
+inline void check_robot(const RobotPlan& robot) {
+  const std::string problem = index_problem(robot.robot_id);
+  if (!problem.empty()) throw ParameterError(problem);
 }
 
 }  // namespace swarm::agent::rab

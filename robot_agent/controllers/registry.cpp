@@ -14,6 +14,7 @@
 #include "robot_agent/controllers/lattice.hpp"
 #include "robot_agent/controllers/leader_following.hpp"
 #include "robot_agent/controllers/line_formation.hpp"
+#include "robot_agent/controllers/rab_protocol.hpp"
 
 namespace swarm::agent {
 
@@ -25,14 +26,16 @@ constexpr const char* kCircle = "eye_bot_circle";
 using FootBotMaker = std::unique_ptr<FootBotController> (*)(const std::map<std::string, double>&,
                                                             const ControllerContext&);
 
-// A foot-bot controller whose factory resolves its parameters against its own registry entry.
+// A foot-bot controller whose factory resolves its parameters against its own registry entry; check_robot as
+// ControllerInfo::check_robot.
 ControllerInfo foot_bot(const char* name, std::string description, std::vector<ParamInfo> params,
-                        FootBotMaker make) {
+                        FootBotMaker make, std::function<void(const RobotPlan&)> check_robot) {
   ControllerInfo info;
   info.name = name;
   info.kind = Kind::FootBot;
   info.description = std::move(description);
   info.params = std::move(params);
+  info.check_robot = std::move(check_robot);
   info.make_foot_bot = [name = std::string(name), make](const Params& given, const ControllerContext& context) {
     return make(resolve_params(*find_controller(name), given), context);
   };
@@ -72,6 +75,7 @@ std::vector<ControllerInfo> build_registry() {
       "foot-bots form a straight line with equal spacing d0: a chain of virtual spring-dampers ordered by index "
       "(thesis eqs. 13-19), decentralised over range-and-bearing, with proximity avoidance";
   line.params = line_formation_param_infos();
+  line.check_robot = rab::check_robot;
   line.make_foot_bot = [](const Params& params, const ControllerContext& context) {
     return make_line_formation(resolve_params(*find_controller(kLine), params), context);
   };
@@ -84,6 +88,7 @@ std::vector<ControllerInfo> build_registry() {
       "eye-bots take off and spread evenly on a circle about a centre, orbiting at constant speed; spacing "
       "emerges from the gaps to the neighbours heard by range-and-bearing (no assigned slots)";
   circle.params = eye_bot_circle_param_infos();
+  circle.check_robot = rab::check_robot;
   circle.make_eye_bot = [](const Params& params, const ControllerContext& context) {
     return make_eye_bot_circle(resolve_params(*find_controller(kCircle), params), context);
   };
@@ -94,36 +99,37 @@ std::vector<ControllerInfo> build_registry() {
       "foot-bots form a triangular (hexagonal) lattice with spacing d0: the thesis' nearest-neighbour mesh, links "
       "to every foot-bot within sensing_range (d0 < SR < d0 sqrt 3, eqs. 13-19), with an aggregation pull for "
       "robots with few links",
-      lattice_param_infos(), make_lattice));
+      lattice_param_infos(), make_lattice, rab::check_robot));
   registry.push_back(foot_bot(
       "spring_damper_circle",
       "foot-bots spread evenly on a circle about a centre: a radial spring to the circle and spring-dampers to the "
       "two angular neighbours, rest length the chord 2 R sin(pi / N), N given or estimated from the gaps",
-      circle_formation_param_infos(), make_circle_formation));
+      circle_formation_param_infos(), make_circle_formation, rab::check_robot));
   registry.push_back(foot_bot(
       "spring_damper_leader",
       "leader following (the mesh method's second case): the leader (index leader_id) drives a straight path, "
       "the followers link to their nearest and second-nearest foot-bots with spring-dampers and follow",
-      leader_following_param_infos(), make_leader_following));
+      leader_following_param_infos(), make_leader_following, rab::check_robot));
   registry.push_back(foot_bot(
       "aggregation",
       "foot-bots gather into one cluster: each moves toward the centroid of the foot-bots it hears and stops "
       "close to it or when blocked by its neighbours (proximity)",
-      aggregation_param_infos(), make_aggregation));
+      aggregation_param_infos(), make_aggregation, rab::check_robot));
   registry.push_back(foot_bot(
       "dispersion",
       "foot-bots spread out: each moves away from the foot-bots it hears within `distance` and stops when none is",
-      dispersion_param_infos(), make_dispersion));
+      dispersion_param_infos(), make_dispersion, rab::check_robot));
   registry.push_back(foot_bot(
       "flocking",
       "Reynolds flocking: alignment with the headings the flockmates broadcast, cohesion, separation, an "
       "optional common goal direction, at a cruise speed",
-      flocking_param_infos(), make_flocking));
+      flocking_param_infos(), make_flocking, rab::check_robot));
   registry.push_back(foot_bot(
       "footbot_diffusion",
       "ARGoS' footbot_diffusion example: drive straight, turn away from what the 24 proximity sensors see; sends a "
       "10-byte range-and-bearing message every tick (the scale benchmarks' workload)",
-      diffusion_param_infos(), make_diffusion));
+      diffusion_param_infos(), make_diffusion,
+      nullptr));  // its message carries a 32-bit index: any robot id
 
   return registry;
 }
@@ -140,6 +146,10 @@ const ControllerInfo* find_controller(const std::string& name) {
     if (info.name == name) return &info;
   }
   return nullptr;
+}
+
+void check_robot(const ControllerInfo& info, const RobotPlan& robot) {
+  if (info.check_robot) info.check_robot(robot);
 }
 
 std::map<std::string, double> resolve_params(const ControllerInfo& info, const Params& params) {

@@ -227,3 +227,61 @@ TEST(Factories, CrossParameterRuleAndBadIds) {
 
 }  // namespace
 }  // namespace swarm::agent
+
+namespace swarm::agent {
+namespace {
+
+RobotPlan plan_for(const std::string& id, std::size_t position, std::size_t count) {
+  RobotPlan plan;
+  plan.robot_id = id;
+  plan.position = position;
+  plan.robot_count = count;
+  return plan;
+}
+
+std::string check_error(const ControllerInfo& info, const RobotPlan& plan) {
+  try {
+    check_robot(info, plan);
+  } catch (const ParameterError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+// The thesis' controllers speak the range-and-bearing protocol of rab_protocol.hpp, whose sender index is one
+// byte: the registry says so before any agent starts, in the words the agent would have exited with.
+TEST(CheckRobot, RangeAndBearingControllersNeedAOneByteIndex) {
+  for (const char* name : {"spring_damper_line", "eye_bot_circle", "spring_damper_lattice", "spring_damper_circle",
+                           "spring_damper_leader", "aggregation", "dispersion", "flocking"}) {
+    const ControllerInfo& info = *find_controller(name);
+    ASSERT_TRUE(static_cast<bool>(info.check_robot)) << name;
+    EXPECT_EQ(check_error(info, plan_for("fb254", 254, 1000)), "") << name;
+    EXPECT_EQ(check_error(info, plan_for("fb255", 255, 1000)),
+              "index 255 does not fit the one-byte range-and-bearing index (0..254)")
+        << name;
+    EXPECT_EQ(check_error(info, plan_for("eb1000", 999, 1000)),
+              "index 1000 does not fit the one-byte range-and-bearing index (0..254)")
+        << name;
+    EXPECT_EQ(check_error(info, plan_for("leader", 0, 1)),
+              "its id has no trailing digits: the range-and-bearing protocol needs an index (e.g. fb2)")
+        << name;
+  }
+}
+
+TEST(CheckRobot, DiffusionDrivesAnyRobot) {
+  const ControllerInfo& info = *find_controller("footbot_diffusion");
+  EXPECT_FALSE(static_cast<bool>(info.check_robot));
+  EXPECT_EQ(check_error(info, plan_for("fb9999", 9999, 10000)), "");
+}
+
+// The agent's own refusal (its factory) and the up-front check agree.
+TEST(CheckRobot, AgreesWithTheFactory) {
+  const ControllerInfo& info = *find_controller("spring_damper_line");
+  EXPECT_THROW(info.make_foot_bot({}, context_for("fb300")), ParameterError);
+  EXPECT_NE(check_error(info, plan_for("fb300", 300, 301)), "");
+  EXPECT_NE(info.make_foot_bot({}, context_for("fb254")), nullptr);
+  EXPECT_EQ(check_error(info, plan_for("fb254", 254, 301)), "");
+}
+
+}  // namespace
+}  // namespace swarm::agent
