@@ -77,8 +77,14 @@ int main(int argc, char** argv) {
   auto* duration_opt = run_cmd->add_option("--duration", duration, "simulated seconds (default: the scenario's length)");
   auto* seed_opt = run_cmd->add_option("--seed", seed, "random seed (default: the scenario's)");
   auto* mode_opt = run_cmd->add_option("--mode", mode, "lockstep or realtime (default: the scenario's)");
-  auto* domain_opt = run_cmd->add_option("--domain", domain, "DDS domain id (default: SWARM_DOMAIN or from the pid)");
-  run_cmd->add_option("--startup-timeout", run.startup_timeout, "wall seconds for every agent to connect");
+  auto* domain_opt = run_cmd->add_option("--domain", domain, "DDS domain id, 0..232 (default: SWARM_DOMAIN, else the first free one of 10..209); "
+                                       "refused (exit 2) if another run on this host holds it");
+  double launch_timeout = 0;
+  auto* launch_opt = run_cmd->add_option(
+      "--launch-timeout,--startup-timeout", launch_timeout,
+      "wall seconds for the run to start: every process up, every agent connected to the world and tick 0 "
+      "answered; past it everything is stopped, exit 1, naming the robots that never connected (default: 30 + "
+      "0.1 per robot; --startup-timeout is its old name)");
   run_cmd->add_option("--bin-dir", run.bin_dir, "directory of swarm_world and swarm_agent");
   run_cmd->add_option("--discovery", run.discovery,
                       "DDS discovery: simple, server (a Fast DDS discovery server) or auto (server above 16 robots)")
@@ -139,6 +145,7 @@ int main(int argc, char** argv) {
     }
     if (mode_opt->count()) run.mode = mode;
     if (domain_opt->count()) run.domain = domain;
+    if (launch_opt->count()) run.launch_timeout = launch_timeout;
     run.progress = !quiet;
     return swarm::orchestrator::run_experiment(run, stop_requested);
   }

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstring>
 
 #include <cerrno>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -129,7 +131,9 @@ std::string format_number(double v) {
   return s.str();
 }
 
-// The latest WorldStatus, for the progress line.
+// The latest WorldStatus, for the progress line, and apart from it the latest start-up status (tick 0, not
+// finished: who has connected, world_server.cpp's wait_for_agents), so that nothing that acts on a running
+// world's statuses (scheduled faults, `swarm status`) mistakes start-up for the run's first tick.
 class StatusWatcher {
  public:
   explicit StatusWatcher(int domain)
@@ -137,6 +141,11 @@ class StatusWatcher {
         reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
                 [this](const msg::WorldStatus& status) {
                   std::lock_guard<std::mutex> lock(mutex_);
+                  if (status.tick() == 0 && !status.finished()) {
+                    startup_ = status;
+                    has_startup_ = true;
+                    return;
+                  }
                   latest_ = status;
                   has_ = true;
                 }) {}
@@ -148,12 +157,154 @@ class StatusWatcher {
     return true;
   }
 
+  bool startup(msg::WorldStatus& out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!has_startup_) return false;
+    out = startup_;
+    return true;
+  }
+
  private:
   wire::Participant participant_;
   std::mutex mutex_;
   msg::WorldStatus latest_;
   bool has_ = false;
+  msg::WorldStatus startup_;
+  bool has_startup_ = false;
   wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
+};
+
+// The last non-blank line of a log, trimmed and cut to a line's length; "" if there is none.
+std::string last_log_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    const auto end = line.find_last_not_of(" \t\r");
+    if (end != std::string::npos) last = line.substr(0, end + 1);
+  }
+  constexpr std::size_t kMax = 300;
+  if (last.size() > kMax) last = last.substr(0, kMax) + "...";
+  return last;
+}
+
+std::string describe_exit(const ChildExit& exit) {
+  if (!exit.signaled) return "exited with code " + std::to_string(exit.code);
+  const char* name = ::strsignal(exit.code);
+  return "was killed by signal " + std::to_string(exit.code) + (name ? std::string(" (") + name + ")" : "");
+}
+
+// ids, all of them if there are few, else the first kMaxNamed and how many more.
+std::string name_robots(const std::vector<std::string>& ids) {
+  constexpr std::size_t kMaxNamed = 20;
+  std::string out;
+  for (std::size_t i = 0; i < ids.size() && i < kMaxNamed; ++i) out += (i ? ", " : "") + ids[i];
+  if (ids.size() > kMaxNamed) out += " and " + std::to_string(ids.size() - kMaxNamed) + " more";
+  return out;
+}
+
+// What the processes of a run are doing before it starts (tick 0 answered by every agent), and the one line
+// that ends the run when they cannot start it: a process that exited, or the launch deadline.
+class StartupWatch {
+ public:
+  StartupWatch(ProcessGroup& processes, std::size_t world_index, const scenario::Scenario& scenario,
+               StatusWatcher& status, std::string out_dir, Clock::time_point started, double launch_timeout)
+      : processes_(processes),
+        world_index_(world_index),
+        scenario_(scenario),
+        status_(status),
+        out_dir_(std::move(out_dir)),
+        started_(started),
+        launch_timeout_(launch_timeout),
+        deadline_(started + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(launch_timeout))) {}
+
+  // The run has started: the world reported a tick past 0 (or finished), or completed and exited.
+  bool started() {
+    msg::WorldStatus s;
+    if (status_.latest(s)) return true;
+    const Child& world = processes_.child(world_index_);
+    return world.exit && !world.exit->signaled && world.exit->code == 0;
+  }
+
+  // Why the start-up failed, or "" while it may still succeed. Reaps the run's processes: none of them may exit
+  // before the run has started (no fault is injected before tick 0, the control channel refuses them).
+  std::string failure() {
+    processes_.poll();
+    if (started()) return "";
+    std::string first;
+    std::size_t others = 0;
+    for (std::size_t i = 0; i < processes_.size(); ++i) {
+      const Child& c = processes_.child(i);
+      if (!c.exit) continue;
+      if (!first.empty()) {
+        ++others;
+        continue;
+      }
+      const std::string who = c.name == "world"       ? std::string("the world")
+                              : c.name == "discovery" ? std::string("the discovery server")
+                                                      : "robot " + c.name + "'s agent";
+      const std::string line = last_log_line(c.log_path);
+      first = who + " " + describe_exit(*c.exit) + " before the run started" +
+              (line.empty() ? std::string(", with an empty log") : ": \"" + line + "\"") + " (" + c.log_path + ")";
+    }
+    if (!first.empty()) {
+      if (others > 0) first += "; " + std::to_string(others) + " more processes exited meanwhile";
+      return first;
+    }
+    if (Clock::now() < deadline_) return "";
+    return deadline_message();
+  }
+
+  // The progress line while starting.
+  std::string progress() {
+    const auto wall = std::chrono::duration_cast<std::chrono::seconds>(Clock::now() - started_).count();
+    msg::WorldStatus s;
+    std::ostringstream line;
+    if (!status_.startup(s)) {
+      line << "starting " << scenario_.robots.size() << " agents + world (" << wall << " s)";
+    } else if (s.alive() < s.robots()) {
+      line << "starting: " << s.alive() << "/" << s.robots() << " agents connected (" << wall << " s)";
+    } else {
+      line << "starting: all " << s.robots() << " agents connected, waiting for tick 0 (" << wall << " s)";
+    }
+    return line.str();
+  }
+
+ private:
+  std::string deadline_message() {
+    std::ostringstream head;
+    head << "the run did not start within " << launch_timeout_ << " s (--launch-timeout): ";
+    msg::WorldStatus s;
+    std::vector<std::string> all;
+    for (const auto& robot : scenario_.robots) all.push_back(robot.id);
+    if (!status_.startup(s)) {
+      return head.str() + "the world reported no start-up progress, so no agent is known to have connected: " +
+             name_robots(all) + " (" + out_dir_ + "/logs/world.log)";
+    }
+    if (s.alive() >= s.robots()) {
+      return head.str() + "every agent connected, but not every one answered tick 0 (" + out_dir_ +
+             "/logs/world.log)";
+    }
+    std::set<std::string> connected;
+    for (const auto& r : s.robot_status()) {
+      if (r.alive()) connected.insert(r.robot().to_string());
+    }
+    std::vector<std::string> missing;
+    for (const auto& id : all) {
+      if (!connected.count(id)) missing.push_back(id);
+    }
+    return head.str() + std::to_string(missing.size()) + " of " + std::to_string(all.size()) +
+           " agents never connected: " + name_robots(missing);
+  }
+
+  ProcessGroup& processes_;
+  std::size_t world_index_;
+  const scenario::Scenario& scenario_;
+  StatusWatcher& status_;
+  std::string out_dir_;
+  Clock::time_point started_;
+  double launch_timeout_;
+  Clock::time_point deadline_;
 };
 
 // The first executable called `name` on PATH, or "" if there is none.
@@ -178,6 +329,17 @@ nlohmann::json read_json(const std::string& path) {
     return nlohmann::json::parse(in);
   } catch (const std::exception&) {
     return nlohmann::json::object();
+  }
+}
+
+// Stops every process of the run and removes what the ones that did not exit cleanly left in /dev/shm.
+void stop_and_clean(ProcessGroup& processes) {
+  processes.stop_all(std::chrono::milliseconds(3000));
+  const wire::ShmCleanupReport cleanup = wire::clean_stale_shm(processes.unclean_exit_pids());
+  const wire::ShmCleanupReport orphans = wire::remove_orphan_ports();
+  if (!cleanup.removed.empty() || !orphans.removed.empty()) {
+    spdlog::info("removed {} stale shared-memory files left by processes that did not exit cleanly",
+                 cleanup.removed.size() + orphans.removed.size());
   }
 }
 
@@ -208,6 +370,9 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     }
     if (options.duration && !(std::isfinite(*options.duration) && *options.duration > 0)) {
       throw BadInput("--duration must be a positive number of seconds");
+    }
+    if (options.launch_timeout && !(std::isfinite(*options.launch_timeout) && *options.launch_timeout > 0)) {
+      throw BadInput("--launch-timeout must be a positive number of seconds");
     }
     scenario::LoadOptions load;
     load.seed = options.seed;
@@ -257,6 +422,8 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   fs::remove(options.out_dir + "/summary.json", ec);
   fs::remove(options.out_dir + "/metrics.csv", ec);
 
+  const double launch_timeout =
+      options.launch_timeout ? *options.launch_timeout : default_launch_timeout(scenario.robots.size());
   const std::string mode = options.mode ? *options.mode : scenario::to_string(scenario.cosim.mode);
   const std::uint64_t seed = scenario.experiment.random_seed;
   const std::string scenario_path = fs::absolute(options.scenario_path).string();
@@ -302,7 +469,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
         "world",
         {bin_dir + "/swarm_world", "--scenario", scenario_path, "--out", options.out_dir, "--mode", mode,
          "--duration", format_number(duration), "--seed", std::to_string(seed), "--domain", std::to_string(domain),
-         "--startup-timeout", format_number(options.startup_timeout)},
+         "--startup-timeout", format_number(launch_timeout)},
         options.out_dir + "/logs/world.log");
     for (const auto& robot : scenario.robots) {
       AgentEntry entry;
@@ -325,6 +492,46 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     spdlog::warn("no control channel ({}); swarm kill/stop/restart/status will not reach this run", e.what());
   }
   Supervisor supervisor(processes, agents, options.out_dir, started);
+
+  // ---- start-up: until every agent has answered tick 0 ------------------------------------------------------
+  {
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    StartupWatch watch(processes, world_index, scenario, status, options.out_dir, started, launch_timeout);
+    auto next_progress = Clock::now();
+    bool drawn = false;  // a progress line is on the terminal
+    // Ctrl-C here is the watch loop's to handle, as during the run.
+    while (!stop) {
+      const std::string failure = watch.failure();
+      if (!failure.empty()) {
+        if (drawn && tty) std::cerr << "\n";
+        control.reset();
+        stop_and_clean(processes);
+        std::cerr << "swarm: error: " << failure << "\n";
+        return 1;
+      }
+      if (watch.started()) break;
+      if (control) {
+        while (auto request = control->accept_request()) {
+          // A fault before tick 0 would read as a start-up failure; the run takes them once it has started.
+          control->reply(request->rfind("status", 0) == 0
+                             ? supervisor.handle(*request)
+                             : nlohmann::json{{"ok", false},
+                                              {"message", "the run has not started yet (tick 0); try again once "
+                                                          "it has"}});
+        }
+      }
+      if (options.progress && Clock::now() >= next_progress) {
+        std::cerr << (tty ? "\r\033[K" : "") << watch.progress() << (tty ? "" : "\n") << std::flush;
+        drawn = true;
+        next_progress = Clock::now() + (tty ? std::chrono::milliseconds(250) : std::chrono::seconds(2));
+      }
+      if (control) {
+        pollfd p{control->fd(), POLLIN, 0};
+        ::poll(&p, 1, 20);  // wakes at once for a control request; otherwise paces the loop
+      }
+      processes.wait(world_index, std::chrono::milliseconds(control ? 0 : 20));
+    }
+  }
 
   // ---- watch ---------------------------------------------------------------------------------------------
   const bool tty = ::isatty(STDERR_FILENO) != 0;

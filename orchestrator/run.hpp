@@ -17,10 +17,15 @@ struct RunOptions {
   std::optional<double> duration;     // simulated s, overrides the scenario's length
   std::optional<std::uint64_t> seed;
   std::optional<std::string> mode;    // lockstep | realtime
-  std::optional<int> domain;          // DDS domain; default: SWARM_DOMAIN or derived from the pid
+  std::optional<int> domain;          // DDS domain; default: SWARM_DOMAIN, else the first free one (domain_lock.hpp)
   std::string bin_dir;                // where swarm_world and swarm_agent are; default: beside this executable
   bool progress = true;
-  double startup_timeout = 60;        // wall s for every agent to connect
+  // The launch deadline, wall s from the start of the first process: by then every process must be up, every
+  // agent connected (the world's readings writer and command reader matched with it) and tick 0 answered, or
+  // the run is stopped (exit 1) naming the robots that never connected. Default: default_launch_timeout. The
+  // world gets the same value as its own --startup-timeout, a backstop for a world started by hand: it counts
+  // from the world's own start, later, so this one ends a `swarm run` first.
+  std::optional<double> launch_timeout;
   bool report = false;                // after the run, draw its plots (swarm report, report.hpp)
   // DDS discovery: "simple" (every participant announces itself to all, O(N^2)), "server" (the run starts a
   // Fast DDS discovery server, fast-discovery-server, and every process of the run is its client through
@@ -33,6 +38,10 @@ struct RunOptions {
 };
 
 constexpr std::size_t kAutoDiscoveryServerRobots = 16;
+
+// 30 s, and 100 ms per robot for its process to start and discover the world. bench/RESULTS.md has start-ups
+// of up to 45 s at 400 agents on a 2-core host: 50 ms per robot (50 s) would have left them 10 %.
+inline double default_launch_timeout(std::size_t robots) { return 30.0 + 0.1 * static_cast<double>(robots); }
 
 // The discovery scheme a run of `robots` robots uses for `requested` ("simple", "server" or "auto").
 inline std::string effective_discovery(const std::string& requested, std::size_t robots) {

@@ -349,15 +349,26 @@ class Server {
 
  private:
   // ---- start-up: every agent matched both ways before tick 0 --------------------------------------------
+  // Meanwhile a start-up WorldStatus every status_period (tick 0, not finished; robot_status[].alive: the world's
+  // readings writer and command reader have both matched that robot's agent), and one more once all have: what
+  // `swarm run` names the robots that never connected from, when its launch deadline passes. A running world's
+  // statuses come after a step, so tick >= 1, or finished; the two never read as each other.
   bool wait_for_agents(const std::atomic<bool>& stop) {
     const Clock::time_point deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>(options_.startup_timeout));
     auto next_report = Clock::now() + std::chrono::seconds(5);
+    auto next_status = Clock::now();
     while (!stop) {
-      const std::vector<std::string> missing = unmatched_agents();
-      if (missing.empty()) return true;
+      const std::vector<bool> matched = matched_agents();
+      const std::vector<std::string> missing = unmatched_agents(matched);
       const auto now = Clock::now();
+      if (missing.empty() || now >= next_status) {
+        publish_startup_status(matched);
+        next_status = now + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(options_.status_period));
+      }
+      if (missing.empty()) return true;
       if (now > deadline) {
         spdlog::error("agents not connected after {:.0f} s: {}", options_.startup_timeout, join(missing));
         return false;
@@ -372,13 +383,22 @@ class Server {
     return false;
   }
 
-  std::vector<std::string> unmatched_agents() const {
-    std::vector<std::string> missing;
+  // Per robot: the world's readings writer and command reader have both matched an agent.
+  std::vector<bool> matched_agents() const {
+    std::vector<bool> matched(world_.robot_count());
     for (std::size_t i = 0; i < world_.robot_count(); ++i) {
       const bool foot_bot = world_.robot(i).kind == RobotKind::FootBot;
       const int writer = foot_bot ? foot_bot_writers_[i]->matched() : eye_bot_writers_[i]->matched();
       const int reader = foot_bot ? foot_bot_readers_[i]->matched() : eye_bot_readers_[i]->matched();
-      if (writer == 0 || reader == 0) missing.push_back(world_.robot(i).id);
+      matched[i] = writer > 0 && reader > 0;
+    }
+    return matched;
+  }
+
+  std::vector<std::string> unmatched_agents(const std::vector<bool>& matched) const {
+    std::vector<std::string> missing;
+    for (std::size_t i = 0; i < matched.size(); ++i) {
+      if (!matched[i]) missing.push_back(world_.robot(i).id);
     }
     return missing;
   }
@@ -1110,9 +1130,27 @@ class Server {
     ++profiled_ticks_;
   }
 
+  // The start-up status (see wait_for_agents): tick 0, alive = connected.
+  void publish_startup_status(const std::vector<bool>& matched) {
+    msg::WorldStatus status;
+    status.robots(static_cast<std::uint32_t>(world_.robot_count()));
+    status.finished(false);
+    status.robot_status().resize(std::min<std::size_t>(matched.size(), 1024));
+    std::uint32_t connected = 0;
+    for (std::size_t i = 0; i < matched.size(); ++i) {
+      connected += matched[i] ? 1 : 0;
+      if (i >= status.robot_status().size()) continue;
+      status.robot_status()[i].robot(world_.robot(i).id);
+      status.robot_status()[i].alive(matched[i]);
+    }
+    status.alive(connected);
+    status_writer_->write(status);
+  }
+
   void maybe_publish_status(bool finished) {
     const auto now = Clock::now();
-    if (!finished && seconds_between(last_status_, now) < options_.status_period) return;
+    // Tick 1's status goes out at once: it tells `swarm run` that tick 0 was answered, the run has started.
+    if (!finished && world_.tick() != 1 && seconds_between(last_status_, now) < options_.status_period) return;
     const double wall = seconds_between(start_, now);
     const double period_wall = seconds_between(last_status_, now);
     const double period_sim = (world_.tick() - last_status_tick_) * world_.tick_period();
