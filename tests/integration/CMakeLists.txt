@@ -22,3 +22,5 @@ swarm_add_test(test_udp_transport SOURCES test_udp_transport.cpp LIBS swarm_orch
 add_dependencies(test_udp_transport swarm swarm_world swarm_agent)
 swarm_add_test(test_world_restart SOURCES test_world_restart.cpp LIBS swarm_orchestration swarm_wire swarm_scenario TIMEOUT 300 SERIAL)
 add_dependencies(test_world_restart swarm swarm_world swarm_agent)
+swarm_add_test(test_startup SOURCES test_startup.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
+add_dependencies(test_startup swarm swarm_world swarm_agent)
