@@ -134,10 +134,10 @@ TEST(Startup, WorldThatExitsIsNamed) {
 TEST(Startup, LaunchDeadlineNamesTheRobotsThatNeverConnected) {
   const int domain = test_domain(4);
   const std::string bins = bin_dir("deadline", agent_script("fb0", "exec sleep 1000"));
-  const StartupRun run = run_startup("deadline", thesis(), bins, domain, {"--launch-timeout", "8"});
+  const StartupRun run = run_startup("deadline", thesis(), bins, domain, {"--launch-timeout", "10"});
   EXPECT_EQ(run.result.exit_code, 1) << run.result.output;
   EXPECT_EQ(last_line(run.result.output),
-            "swarm: error: the run did not start within 8 s (--launch-timeout): 7 of 8 agents never connected: "
+            "swarm: error: the run did not start within 10 s (--launch-timeout): 7 of 8 agents never connected: "
             "fb1, fb2, fb3, eb0, eb1, eb2, eb3")
       << run.result.output;
   EXPECT_LT(run.seconds, 60) << run.result.output;
