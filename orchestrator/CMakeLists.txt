@@ -9,6 +9,7 @@ add_library(swarm_orchestration STATIC
   timeline.cpp
   report.cpp
   domain_lock.cpp
+  startup.cpp
   run.cpp)
 target_include_directories(swarm_orchestration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_orchestration PUBLIC swarm_scenario swarm_controllers swarm_wire

@@ -16,7 +16,6 @@
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 #include <thread>
 
@@ -28,6 +27,7 @@
 #include "orchestrator/domain_lock.hpp"
 #include "orchestrator/process.hpp"
 #include "orchestrator/report.hpp"
+#include "orchestrator/startup.hpp"
 #include "orchestrator/supervisor.hpp"
 #include "orchestrator/summary.hpp"
 #include "orchestrator/timeline.hpp"
@@ -174,34 +174,6 @@ class StatusWatcher {
   wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
 };
 
-// The last non-blank line of a log, trimmed and cut to a line's length; "" if there is none.
-std::string last_log_line(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    const auto end = line.find_last_not_of(" \t\r");
-    if (end != std::string::npos) last = line.substr(0, end + 1);
-  }
-  constexpr std::size_t kMax = 300;
-  if (last.size() > kMax) last = last.substr(0, kMax) + "...";
-  return last;
-}
-
-std::string describe_exit(const ChildExit& exit) {
-  if (!exit.signaled) return "exited with code " + std::to_string(exit.code);
-  const char* name = ::strsignal(exit.code);
-  return "was killed by signal " + std::to_string(exit.code) + (name ? std::string(" (") + name + ")" : "");
-}
-
-// ids, all of them if there are few, else the first kMaxNamed and how many more.
-std::string name_robots(const std::vector<std::string>& ids) {
-  constexpr std::size_t kMaxNamed = 20;
-  std::string out;
-  for (std::size_t i = 0; i < ids.size() && i < kMaxNamed; ++i) out += (i ? ", " : "") + ids[i];
-  if (ids.size() > kMaxNamed) out += " and " + std::to_string(ids.size() - kMaxNamed) + " more";
-  return out;
-}
-
 // What the processes of a run are doing before it starts (tick 0 answered by every agent), and the one line
 // that ends the run when they cannot start it: a process that exited, or the launch deadline.
 class StartupWatch {
@@ -240,12 +212,7 @@ class StartupWatch {
         ++others;
         continue;
       }
-      const std::string who = c.name == "world"       ? std::string("the world")
-                              : c.name == "discovery" ? std::string("the discovery server")
-                                                      : "robot " + c.name + "'s agent";
-      const std::string line = last_log_line(c.log_path);
-      first = who + " " + describe_exit(*c.exit) + " before the run started" +
-              (line.empty() ? std::string(", with an empty log") : ": \"" + line + "\"") + " (" + c.log_path + ")";
+      first = exit_before_start(c.name, *c.exit, c.log_path);
     }
     if (!first.empty()) {
       if (others > 0) first += "; " + std::to_string(others) + " more processes exited meanwhile";
@@ -272,29 +239,11 @@ class StartupWatch {
 
  private:
   std::string deadline_message() {
-    std::ostringstream head;
-    head << "the run did not start within " << launch_timeout_ << " s (--launch-timeout): ";
+    std::vector<std::string> robots;
+    for (const auto& robot : scenario_.robots) robots.push_back(robot.id);
     msg::WorldStatus s;
-    std::vector<std::string> all;
-    for (const auto& robot : scenario_.robots) all.push_back(robot.id);
-    if (!status_.startup(s)) {
-      return head.str() + "the world reported no start-up progress, so no agent is known to have connected: " +
-             name_robots(all) + " (" + out_dir_ + "/logs/world.log)";
-    }
-    if (s.alive() >= s.robots()) {
-      return head.str() + "every agent connected, but not every one answered tick 0 (" + out_dir_ +
-             "/logs/world.log)";
-    }
-    std::set<std::string> connected;
-    for (const auto& r : s.robot_status()) {
-      if (r.alive()) connected.insert(r.robot().to_string());
-    }
-    std::vector<std::string> missing;
-    for (const auto& id : all) {
-      if (!connected.count(id)) missing.push_back(id);
-    }
-    return head.str() + std::to_string(missing.size()) + " of " + std::to_string(all.size()) +
-           " agents never connected: " + name_robots(missing);
+    const bool known = status_.startup(s);
+    return launch_deadline_message(launch_timeout_, robots, known ? &s : nullptr, out_dir_);
   }
 
   ProcessGroup& processes_;
