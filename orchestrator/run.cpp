@@ -7,7 +7,10 @@
 
 #include <csignal>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,8 +25,10 @@
 #include "idl/shm_cleanup.hpp"
 #include "idl/topics.hpp"
 #include "orchestrator/control.hpp"
+#include "orchestrator/domain_lock.hpp"
 #include "orchestrator/process.hpp"
 #include "orchestrator/report.hpp"
+#include "orchestrator/startup.hpp"
 #include "orchestrator/supervisor.hpp"
 #include "orchestrator/summary.hpp"
 #include "orchestrator/timeline.hpp"
@@ -42,9 +47,13 @@ struct BadInput : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Every robot's controller exists, drives the robot's kind, and accepts its parameters.
+// Every robot's controller exists, drives the robot's kind, accepts its parameters, and can drive that robot
+// (ControllerInfo::check_robot: a constraint the agent would otherwise only find at start-up, and exit on).
 void validate_controllers(const scenario::Scenario& s) {
-  for (const auto& robot : s.robots) {
+  std::string refused;         // the first robot a controller cannot drive, as the error line
+  std::size_t more_refused = 0;
+  for (std::size_t position = 0; position < s.robots.size(); ++position) {
+    const scenario::RobotDef& robot = s.robots[position];
     const scenario::ControllerDef* def = s.find_controller(robot.controller);
     if (def == nullptr) throw BadInput(s.file + ": robot '" + robot.id + "': no controller '" + robot.controller + "'");
     const agent::ControllerInfo* info = agent::find_controller(def->name);
@@ -59,19 +68,61 @@ void validate_controllers(const scenario::Scenario& s) {
       throw BadInput(s.file + ": robot '" + robot.id + "' is a " + scenario::to_string(robot.kind) +
                      " but controller '" + def->name + "' drives " + (foot_bot ? "eye-bots" : "foot-bots"));
     }
+    agent::RobotPlan plan;
     try {
-      agent::resolve_params(*info, def->params);
+      plan.params = agent::resolve_params(*info, def->params);
     } catch (const agent::ParameterError& e) {
       throw BadInput(s.file + ": controller '" + def->id + "': " + e.what());
     }
+    plan.robot_id = robot.id;
+    plan.position = position;
+    plan.robot_count = s.robots.size();
+    try {
+      agent::check_robot(*info, plan);
+    } catch (const agent::ParameterError& e) {
+      if (refused.empty()) {
+        refused = s.file + ": robot '" + robot.id + "': controller '" + def->name + "' cannot drive it: " + e.what();
+      } else {
+        ++more_refused;
+      }
+    }
   }
+  // One line still, but a 1,000-robot scenario learns how many robots are refused, not only the first.
+  if (more_refused > 0) refused += " (and " + std::to_string(more_refused) + " more robots)";
+  if (!refused.empty()) throw BadInput(refused);
 }
 
-int pick_domain(const RunOptions& options) {
-  if (options.domain) return *options.domain;
-  if (std::getenv("SWARM_DOMAIN") != nullptr) return wire::default_domain();
-  // Concurrent runs on one host must not hear each other: spread them over domains 10..209 by pid.
-  return 10 + static_cast<int>(::getpid() % 200);
+// The run's DDS domain, held until the run ends (domain_lock.hpp): --domain, else SWARM_DOMAIN, else the first
+// free one of kFirstRunDomain..kLastRunDomain. A given domain another run holds is refused, not shared: two runs
+// in one domain would hear each other's robots.
+DomainLock pick_domain(const RunOptions& options) {
+  std::optional<int> given = options.domain;
+  std::string source = "--domain";
+  if (!given) {
+    if (const char* env = std::getenv("SWARM_DOMAIN")) {
+      source = "SWARM_DOMAIN";
+      char* end = nullptr;
+      errno = 0;
+      const long value = std::strtol(env, &end, 10);
+      if (*env == '\0' || *end != '\0' || errno != 0 || value < 0 || value > kMaxDomain) {
+        throw BadInput("SWARM_DOMAIN '" + std::string(env) + "' is not a DDS domain id (0.." +
+                       std::to_string(kMaxDomain) + ")");
+      }
+      given = static_cast<int>(value);
+    }
+  }
+  try {
+    if (!given) return DomainLock::first_free(kDomainLockDir, kFirstRunDomain, kLastRunDomain);
+    if (*given < 0 || *given > kMaxDomain) {
+      throw BadInput(source + " " + std::to_string(*given) + " is not a DDS domain id (0.." +
+                     std::to_string(kMaxDomain) + ")");
+    }
+    return DomainLock::exactly(kDomainLockDir, *given);
+  } catch (const DomainUnavailable& e) {
+    throw BadInput(given ? source + " " + std::to_string(*given) + ": " + e.what() +
+                               "; give another, or none for a free one"
+                         : std::string(e.what()));
+  }
 }
 
 std::string format_number(double v) {
@@ -81,7 +132,9 @@ std::string format_number(double v) {
   return s.str();
 }
 
-// The latest WorldStatus, for the progress line.
+// The latest WorldStatus, for the progress line, and apart from it the latest start-up status (tick 0, not
+// finished: who has connected, world_server.cpp's wait_for_agents), so that nothing that acts on a running
+// world's statuses (scheduled faults, `swarm status`) mistakes start-up for the run's first tick.
 class StatusWatcher {
  public:
   explicit StatusWatcher(int domain)
@@ -89,6 +142,11 @@ class StatusWatcher {
         reader_(participant_, wire::world_status_topic(), wire::status_reader_qos(),
                 [this](const msg::WorldStatus& status) {
                   std::lock_guard<std::mutex> lock(mutex_);
+                  if (status.tick() == 0 && !status.finished()) {
+                    startup_ = status;
+                    has_startup_ = true;
+                    return;
+                  }
                   latest_ = status;
                   has_ = true;
                 }) {}
@@ -100,12 +158,103 @@ class StatusWatcher {
     return true;
   }
 
+  bool startup(msg::WorldStatus& out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!has_startup_) return false;
+    out = startup_;
+    return true;
+  }
+
  private:
   wire::Participant participant_;
   std::mutex mutex_;
   msg::WorldStatus latest_;
   bool has_ = false;
+  msg::WorldStatus startup_;
+  bool has_startup_ = false;
   wire::Reader<msg::WorldStatus, msg::WorldStatusPubSubType> reader_;
+};
+
+// What the processes of a run are doing before it starts (tick 0 answered by every agent), and the one line
+// that ends the run when they cannot start it: a process that exited, or the launch deadline.
+class StartupWatch {
+ public:
+  StartupWatch(ProcessGroup& processes, std::size_t world_index, const scenario::Scenario& scenario,
+               StatusWatcher& status, std::string out_dir, Clock::time_point started, double launch_timeout)
+      : processes_(processes),
+        world_index_(world_index),
+        scenario_(scenario),
+        status_(status),
+        out_dir_(std::move(out_dir)),
+        started_(started),
+        launch_timeout_(launch_timeout),
+        deadline_(started + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(launch_timeout))) {}
+
+  // The run has started: the world reported a tick past 0 (or finished), or completed and exited.
+  bool started() {
+    msg::WorldStatus s;
+    if (status_.latest(s)) return true;
+    const Child& world = processes_.child(world_index_);
+    return world.exit && !world.exit->signaled && world.exit->code == 0;
+  }
+
+  // Why the start-up failed, or "" while it may still succeed. Reaps the run's processes: none of them may exit
+  // before the run has started (no fault is injected before tick 0, the control channel refuses them).
+  std::string failure() {
+    processes_.poll();
+    if (started()) return "";
+    std::string first;
+    std::size_t others = 0;
+    for (std::size_t i = 0; i < processes_.size(); ++i) {
+      const Child& c = processes_.child(i);
+      if (!c.exit) continue;
+      if (!first.empty()) {
+        ++others;
+        continue;
+      }
+      first = exit_before_start(c.name, *c.exit, c.log_path);
+    }
+    if (!first.empty()) {
+      if (others > 0) first += "; " + std::to_string(others) + " more processes exited meanwhile";
+      return first;
+    }
+    if (Clock::now() < deadline_) return "";
+    return deadline_message();
+  }
+
+  // The progress line while starting.
+  std::string progress() {
+    const auto wall = std::chrono::duration_cast<std::chrono::seconds>(Clock::now() - started_).count();
+    msg::WorldStatus s;
+    std::ostringstream line;
+    if (!status_.startup(s)) {
+      line << "starting " << scenario_.robots.size() << " agents + world (" << wall << " s)";
+    } else if (s.alive() < s.robots()) {
+      line << "starting: " << s.alive() << "/" << s.robots() << " agents connected (" << wall << " s)";
+    } else {
+      line << "starting: all " << s.robots() << " agents connected, waiting for tick 0 (" << wall << " s)";
+    }
+    return line.str();
+  }
+
+ private:
+  std::string deadline_message() {
+    std::vector<std::string> robots;
+    for (const auto& robot : scenario_.robots) robots.push_back(robot.id);
+    msg::WorldStatus s;
+    const bool known = status_.startup(s);
+    return launch_deadline_message(launch_timeout_, robots, known ? &s : nullptr, out_dir_);
+  }
+
+  ProcessGroup& processes_;
+  std::size_t world_index_;
+  const scenario::Scenario& scenario_;
+  StatusWatcher& status_;
+  std::string out_dir_;
+  Clock::time_point started_;
+  double launch_timeout_;
+  Clock::time_point deadline_;
 };
 
 // The first executable called `name` on PATH, or "" if there is none.
@@ -130,6 +279,17 @@ nlohmann::json read_json(const std::string& path) {
     return nlohmann::json::parse(in);
   } catch (const std::exception&) {
     return nlohmann::json::object();
+  }
+}
+
+// Stops every process of the run and removes what the ones that did not exit cleanly left in /dev/shm.
+void stop_and_clean(ProcessGroup& processes) {
+  processes.stop_all(std::chrono::milliseconds(3000));
+  const wire::ShmCleanupReport cleanup = wire::clean_stale_shm(processes.unclean_exit_pids());
+  const wire::ShmCleanupReport orphans = wire::remove_orphan_ports();
+  if (!cleanup.removed.empty() || !orphans.removed.empty()) {
+    spdlog::info("removed {} stale shared-memory files left by processes that did not exit cleanly",
+                 cleanup.removed.size() + orphans.removed.size());
   }
 }
 
@@ -170,6 +330,9 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     if (options.duration && !(std::isfinite(*options.duration) && *options.duration > 0)) {
       throw BadInput("--duration must be a positive number of seconds");
     }
+    if (options.launch_timeout && !(std::isfinite(*options.launch_timeout) && *options.launch_timeout > 0)) {
+      throw BadInput("--launch-timeout must be a positive number of seconds");
+    }
     scenario::LoadOptions load;
     load.seed = options.seed;
     scenario = scenario::load_scenario(options.scenario_path, load);
@@ -198,6 +361,15 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
     std::cerr << "swarm: error: --discovery '" << options.discovery << "' (allowed: simple, server)\n";
     return 2;
   }
+  // Taken before anything in the output directory changes: a refused run leaves the previous one's files.
+  std::optional<DomainLock> domain_lock;
+  try {
+    domain_lock = pick_domain(options);
+  } catch (const std::exception& e) {
+    std::cerr << "swarm: error: " << e.what() << "\n";
+    return 2;
+  }
+  const int domain = domain_lock->domain();
   std::error_code ec;
   fs::create_directories(options.out_dir + "/logs", ec);
   if (!ec) fs::create_directories(options.out_dir + "/agents", ec);  // the agents' reports
@@ -210,7 +382,8 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   fs::remove(options.out_dir + "/summary.json", ec);
   fs::remove(options.out_dir + "/metrics.csv", ec);
 
-  const int domain = pick_domain(options);
+  const double launch_timeout =
+      options.launch_timeout ? *options.launch_timeout : default_launch_timeout(scenario.robots.size());
   const std::string mode = options.mode ? *options.mode : scenario::to_string(scenario.cosim.mode);
   const std::uint64_t seed = scenario.experiment.random_seed;
   // The world announces it, and the run's agents take readings only from writers that do (docs/wire.md).
@@ -258,7 +431,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
         "world",
         {bin_dir + "/swarm_world", "--scenario", scenario_path, "--out", options.out_dir, "--mode", mode,
          "--duration", format_number(duration), "--seed", std::to_string(seed), "--domain", std::to_string(domain),
-         "--startup-timeout", format_number(options.startup_timeout), "--run-token", run_token, "--fault-gate"},
+         "--startup-timeout", format_number(launch_timeout), "--run-token", run_token, "--fault-gate"},
         options.out_dir + "/logs/world.log");
     for (const auto& robot : scenario.robots) {
       AgentEntry entry;
@@ -294,6 +467,46 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
       std::cerr << "swarm: error: " << e.what() << "\n";
       processes.stop_all(std::chrono::milliseconds(2000));
       return 1;
+    }
+  }
+
+  // ---- start-up: until every agent has answered tick 0 ------------------------------------------------------
+  {
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    StartupWatch watch(processes, world_index, scenario, status, options.out_dir, started, launch_timeout);
+    auto next_progress = Clock::now();
+    bool drawn = false;  // a progress line is on the terminal
+    // Ctrl-C here is the watch loop's to handle, as during the run.
+    while (!stop) {
+      const std::string failure = watch.failure();
+      if (!failure.empty()) {
+        if (drawn && tty) std::cerr << "\n";
+        control.reset();
+        stop_and_clean(processes);
+        std::cerr << "swarm: error: " << failure << "\n";
+        return 1;
+      }
+      if (watch.started()) break;
+      if (control) {
+        while (auto request = control->accept_request()) {
+          // A fault before tick 0 would read as a start-up failure; the run takes them once it has started.
+          control->reply(request->rfind("status", 0) == 0
+                             ? supervisor.handle(*request)
+                             : nlohmann::json{{"ok", false},
+                                              {"message", "the run has not started yet (tick 0); try again once "
+                                                          "it has"}});
+        }
+      }
+      if (options.progress && Clock::now() >= next_progress) {
+        std::cerr << (tty ? "\r\033[K" : "") << watch.progress() << (tty ? "" : "\n") << std::flush;
+        drawn = true;
+        next_progress = Clock::now() + (tty ? std::chrono::milliseconds(250) : std::chrono::seconds(2));
+      }
+      if (control) {
+        pollfd p{control->fd(), POLLIN, 0};
+        ::poll(&p, 1, 20);  // wakes at once for a control request; otherwise paces the loop
+      }
+      processes.wait(world_index, std::chrono::milliseconds(control ? 0 : 20));
     }
   }
 

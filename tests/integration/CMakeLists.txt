@@ -26,3 +26,5 @@ swarm_add_test(test_stray_readings SOURCES test_stray_readings.cpp LIBS swarm_or
 add_dependencies(test_stray_readings swarm swarm_world swarm_agent)
 swarm_add_test(test_lockstep_faults SOURCES test_lockstep_faults.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 600 SERIAL)
 add_dependencies(test_lockstep_faults swarm swarm_world swarm_agent)
+swarm_add_test(test_startup SOURCES test_startup.cpp LIBS swarm_orchestration swarm_wire TIMEOUT 300 SERIAL)
+add_dependencies(test_startup swarm swarm_world swarm_agent)
