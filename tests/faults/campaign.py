@@ -167,6 +167,7 @@ class Poller(threading.Thread):
         self.stalls = []       # {"from", "to", "gap_s", "tick"}
         self.max_behind = 0.0  # s the simulated time fell behind the wall clock since the first poll (realtime)
         self.world_died_at = None
+        self.measure_until = None  # epoch the campaign stopped the run: tick gaps are measured up to it
         self.load = []         # (1-minute load average) per second
         self.busy0 = self.busy1 = None
 
@@ -199,8 +200,11 @@ class Poller(threading.Thread):
                     sampler(now)
                     next_sample[i] = now + period
             self.stop_event.wait(max(0.0, self.period - (time.time() - now)))
-        if self.last_advance is not None:  # the gap still open at the end counts too
-            self._gap(time.time(), self.last_tick)
+        # The gap still open at the end counts too, up to when the campaign stopped the run or the world went away
+        # (after that the orchestrator writes its summary and answers no polls: not a stall).
+        end = min(t for t in (self.measure_until, self.world_died_at, time.time()) if t is not None)
+        if self.last_advance is not None and end > self.last_advance:
+            self._gap(end, self.last_tick)
 
     def _gap(self, now, tick):
         gap = now - self.last_advance
@@ -231,7 +235,7 @@ class Poller(threading.Thread):
                 self.last_tick, self.last_advance = tick, now
                 return
             self.max_behind = max(self.max_behind, (now - self.first[0]) - (status["time"] - self.first[2]))
-            if tick != self.last_tick:
+            if tick != self.last_tick and (self.measure_until is None or now <= self.measure_until):
                 self._gap(now, self.last_tick)
                 self.last_tick, self.last_advance = tick, now
 
@@ -457,6 +461,7 @@ class Campaign:
             if a.end == "interrupt" and self.proc.poll() is None:
                 self.interrupted_by_us = True
                 self.t_interrupt = time.time()
+                self.poller.measure_until = self.t_interrupt
                 self.proc.send_signal(signal.SIGINT)
         try:
             self.rc = self.proc.wait(timeout=a.exit_timeout)
@@ -489,6 +494,15 @@ class Campaign:
             pass
         return events
 
+    def unfaulted_deaths(self, log):
+        """The world's dead marks of robots not in a fault then (from the fault to 1 s after its cont or restart):
+        agents that were running and still did not answer within the liveliness timeout (a starved machine)."""
+        windows = {}
+        for ep in self.episodes:
+            windows.setdefault(ep.robot, []).append((ep.t_inject, (ep.t_resume or ep.t_done or float("inf")) + 1.0))
+        return [{"robot": robot, "at_s": round(t - self.t_running, 3), "tick": tick} for t, robot, ev, tick in log
+                if ev == "dead" and t >= self.t_running and not any(a <= t <= b for a, b in windows.get(robot, []))]
+
     def match_events(self):
         by_robot = {}
         for ep in self.episodes:
@@ -517,7 +531,9 @@ class Campaign:
             shm = sorted(os.listdir("/dev/shm"))
             new = [f for f in shm if f not in self.shm_before]
             held = held_shm_files() if new else set()
-            unheld = [f for f in new if f not in held]
+            # a port's semaphore is not mapped between uses: it belongs to its port
+            unheld = [f for f in new if f not in held and not (
+                f.startswith("sem.") and f.endswith("_mutex") and f[len("sem."):-len("_mutex")] in held)]
             ours = sorted((pid, name) for pid, name in self.poller.seen_pids.items()
                           if (process_name(pid) or "").startswith(name[:15]))
             machine = {}
@@ -538,6 +554,9 @@ class Campaign:
         summary = read_json(os.path.join(self.run_dir, "summary.json"))
         world_result = read_json(os.path.join(self.run_dir, "world_result.json"))
         world_exit = next((p.get("exit") for p in summary.get("processes", []) if p.get("name") == "world"), None)
+        if world_exit is None:  # no summary: the orchestrator said how the world ended
+            m = re.search(r"the world exited \((signal|code) (\d+)\)", "\n".join(tail(os.path.join(self.out, "swarm_run.log"), 20)))
+            world_exit = f"{m.group(1)} {m.group(2)}" if m else None
         p = self.poller
         # The world lived to the end if it was still there when the campaign stopped the run, or, left to run its
         # duration, if it exited 0 (completed); a world that went away before either died.
@@ -568,6 +587,9 @@ class Campaign:
             "in_progress_at_end": sum(1 for ep in eps if ep.t_done is None),
             "errors": sum(1 for ep in eps if ep.error), "not_injected": self.unplanned + len(self.notes),
         }
+        unfaulted = self.unfaulted_deaths(log)
+        faults["unfaulted_marked_dead"] = len(unfaulted)
+        faults["unfaulted_list"] = unfaulted[:200]
         delays = {}
         for name, attr, since in (("detect", "dead_log", "t_inject"), ("rejoin", "back_log", "t_resume"),
                                   ("detect_poll", "dead_poll", "t_inject"), ("rejoin_poll", "back_poll", "t_resume")):
@@ -586,7 +608,7 @@ class Campaign:
                  "missed_commands": summary.get("messages", {}).get("missed_commands"),
                  "tick_wall_ms": timing.get("tick_wall_ms"), "round_trip_ms": timing.get("round_trip_ms"),
                  "repair_resends": timing.get("repair_resends")}
-        mode = summary.get("mode") or a.mode
+        mode = summary.get("mode") or a.mode or scenario_mode(self.scenario)
         if mode == "realtime":
             ticks["max_behind_wall_s"] = p.max_behind
             start, stop = timing.get("startup", {}).get("first_tick_answered_epoch_s"), timing.get("run_end_epoch_s")
@@ -601,12 +623,14 @@ class Campaign:
             "machine": dict(machine_facts(), **p.machine()), "mode": mode,
             "transport": summary.get("transport", a.transport), "robots": len(self.robots),
             "liveliness_timeout_s": live_to,
-            "campaign_wall_s": round(self.t_exit - self.t_launch, 1),
+            "campaign_wall_s": round(self.t_exit - self.t_launch, 1), "t0_epoch": t0,
             "faults_wall_s": round((max((ep.t_done or ep.t_inject) for ep in eps) - t0) if eps else 0.0, 1),
             "survival": {"survived": survived, "world_alive_to_end": world_alive_to_end,
                          "world_died_s": None if p.world_died_at is None else round(p.world_died_at - t0, 3),
                          "world_exit": world_exit, "run_exit_code": self.rc, "completed": summary.get("completed"),
-                         "interrupted_by_campaign": self.interrupted_by_us, "run_ended_before_the_faults": self.ended_early,
+                         "interrupted_by_campaign": self.interrupted_by_us,
+                         "interrupt_s": round(self.t_interrupt - t0, 3) if self.interrupted_by_us else None,
+                         "run_ended_before_the_faults": self.ended_early,
                          "world_log_tail": tail(os.path.join(self.run_dir, "logs", "world.log"), 6) if not survived else []},
             "ticks": ticks, "faults": faults, "delays_s": delays, "leftovers": left,
             "polls": p.polls, "poll_errors": p.poll_errors, "world_log_events": len(log),
@@ -663,6 +687,15 @@ def liveliness_timeout(scenario):
         return float(m.group(1)) if m else 1.0
     except (OSError, ValueError):
         return 1.0
+
+
+def scenario_mode(scenario):
+    try:
+        with open(scenario) as f:
+            m = re.search(r'<time[^>]*mode="(\w+)"', f.read())
+        return m.group(1) if m else None
+    except OSError:
+        return None
 
 
 def machine_facts():
@@ -725,6 +758,7 @@ def table_rows(r):
         ("freezes marked dead / not", f"{f['freezes_marked_dead']} / {f['freezes_not_marked_dead']}"
                                       f" (longer than 2x liveliness, not marked: {f['long_freezes_not_marked_dead']})"),
         ("kills not marked dead", f["kills_not_marked_dead"]),
+        ("robots marked dead without a fault", f["unfaulted_marked_dead"]),
         ("marked dead, never back (in a fault at the end)", f"{f['not_rejoined']} ({f['in_progress_at_end']})"),
         ("faults with an error / not injected", f"{f['errors']} / {f['not_injected']}"),
         ("detection s, kill p50 / p99 / max", delay_text(d["detect_kill"])),
