@@ -581,7 +581,8 @@ class Campaign:
             "freezes_marked_dead": sum(1 for ep in freezes if ep.dead_log is not None),
             "freezes_not_marked_dead": sum(1 for ep in freezes if ep.dead_log is None),
             # a freeze of over twice the liveliness timeout the world did not notice would be a defect
-            "long_freezes_not_marked_dead": sum(1 for ep in freezes if ep.dead_log is None and ep.freeze_s > 2 * live_to),
+            "long_freezes_not_marked_dead": sum(1 for ep in freezes if ep.dead_log is None and ep.t_done
+                                                and ep.freeze_s > 2 * live_to),
             "kills_not_marked_dead": sum(1 for ep in eps if ep.kind == "kill" and ep.dead_log is None),
             "not_rejoined": sum(1 for ep in eps if ep.dead_log is not None and ep.back_log is None and ep.t_done),
             "in_progress_at_end": sum(1 for ep in eps if ep.t_done is None),
