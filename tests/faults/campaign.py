@@ -473,6 +473,32 @@ class Campaign:
         self.poller.stop_event.set()
         self.poller.join()
 
+    def execute(self, plan, announce, before_drive=None):
+        """start, drive(plan), finish; False (and the run stopped) if it never ticked with every robot alive. Ctrl-C
+        stops the run too."""
+        name = os.path.basename(sys.argv[0])
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        try:
+            if not self.start():
+                self.proc.terminate()
+                self.proc.wait()
+                print(f"{name}: the run did not start ticking with every robot alive; see {self.out}", file=sys.stderr)
+                for line in tail(os.path.join(self.out, "swarm_run.log"), 5):
+                    print("swarm run:", line, file=sys.stderr)
+                return False
+            if before_drive:
+                before_drive()
+            print(f"{name}: run {self.proc.pid} ticking with {len(self.robots)} robots; {announce}", file=sys.stderr,
+                  flush=True)
+            self.drive(plan)
+            self.finish()
+        except KeyboardInterrupt:
+            if self.proc is not None:
+                self.proc.send_signal(signal.SIGINT)
+                self.proc.wait()
+            raise
+        return True
+
     # ---- what was seen ------------------------------------------------------------------------------------
     def world_log_events(self):
         """(epoch s, robot, 'dead'|'back', tick) from the world's log, whose lines carry local wall time of day."""
@@ -820,9 +846,10 @@ def add_run_arguments(p):
     p.add_argument("--liveliness", type=float, default=1.0, help="liveliness_timeout of the --scale-agents scenario, s (1)")
 
 
-def add_fault_arguments(p, freezes=100, kills=20):
-    p.add_argument("--freezes", type=int, default=freezes, help=f"SIGSTOP/SIGCONT faults ({freezes})")
-    p.add_argument("--kills", type=int, default=kills, help=f"SIGKILL faults, each restarted ({kills})")
+def add_fault_arguments(p, plan=True):
+    if plan:  # the soak kills until its run ends
+        p.add_argument("--freezes", type=int, default=100, help="SIGSTOP/SIGCONT faults (100)")
+        p.add_argument("--kills", type=int, default=20, help="SIGKILL faults, each restarted (20)")
     p.add_argument("--freeze-min", type=float, default=0.2, help="shortest freeze, s (0.2)")
     p.add_argument("--freeze-max", type=float, default=5.0, help="longest freeze, s (5)")
     p.add_argument("--rate", type=float, default=2.0, help="faults started per second, Poisson (2)")
@@ -869,25 +896,9 @@ def main():
     campaign = Campaign(args, os.path.abspath(scenario), out)
     plan = ["freeze"] * args.freezes + ["kill"] * args.kills
     campaign.rng.shuffle(plan)
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    try:
-        if not campaign.start():
-            campaign.proc.terminate()
-            campaign.proc.wait()
-            print(f"campaign.py: the run did not start ticking with every robot alive; see {out}", file=sys.stderr)
-            for line in tail(os.path.join(out, "swarm_run.log"), 5):
-                print("swarm run:", line, file=sys.stderr)
-            return 1
-        print(f"campaign.py: run {campaign.proc.pid} ticking with {len(campaign.robots)} robots; "
-              f"{args.freezes} freezes and {args.kills} kills at {args.rate}/s, at most {args.max_concurrent} at once",
-              file=sys.stderr, flush=True)
-        campaign.drive(plan)
-        campaign.finish()
-    except KeyboardInterrupt:
-        if campaign.proc is not None:
-            campaign.proc.send_signal(signal.SIGINT)
-            campaign.proc.wait()
-        raise
+    announce = (f"{args.freezes} freezes and {args.kills} kills at {args.rate}/s, at most {args.max_concurrent} at once")
+    if not campaign.execute(plan, announce):
+        return 1
     report = campaign.analyse()
     write_outputs(report, out)
     print(f"results in {out}", file=sys.stderr)

@@ -23,7 +23,6 @@ Standard library only; run with /usr/bin/python3.
 import argparse
 import csv
 import os
-import signal
 import sys
 import time
 
@@ -47,7 +46,7 @@ def main():
     p.add_argument("--sample", type=float, default=10.0, help="s between memory and descriptor samples (10)")
     p.add_argument("--window", type=float, default=5.0, help="minutes at the start and the end to compare (5)")
     campaign.add_run_arguments(p)
-    campaign.add_fault_arguments(p, freezes=0, kills=0)
+    campaign.add_fault_arguments(p, plan=False)
     p.set_defaults(rate=1.0, max_concurrent=10, end="wait", mode="realtime", exit_timeout=900.0)
     args = p.parse_args()
     args.soak = True
@@ -71,23 +70,9 @@ def main():
         row["faults"] = len(run.episodes)
         samples.append(row)
 
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    try:
-        if not run.start():
-            run.proc.terminate()
-            run.proc.wait()
-            print(f"soak.py: the run did not start ticking with every robot alive; see {out}", file=sys.stderr)
-            return 1
-        run.add_sampler(args.sample, sample)
-        print(f"soak.py: run {run.proc.pid} ticking with {len(run.robots)} robots for {args.minutes} min; "
-              f"kills at {args.rate}/s", file=sys.stderr, flush=True)
-        run.drive(None)
-        run.finish()
-    except KeyboardInterrupt:
-        if run.proc is not None:
-            run.proc.send_signal(signal.SIGINT)
-            run.proc.wait()
-        raise
+    if not run.execute(None, f"{args.minutes} min, kills at {args.rate}/s",
+                       before_drive=lambda: run.add_sampler(args.sample, sample)):
+        return 1
     report = run.analyse()
     samples = [s for s in samples if s.get("world_rss_mb") is not None]  # the world's last moments are not a sample
     last_t = samples[-1]["t_s"] if samples else 0.0
