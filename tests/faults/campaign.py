@@ -781,7 +781,7 @@ def table_rows(r):
         rows.append(("ticks behind wall clock s, max (polls)", fmt(t["max_behind_wall_s"])))
         rows.append(("ticks behind wall clock s, at the end", fmt(t.get("behind_at_end_s"))))
     rows += [
-        ("faults by kind", ", ".join(f"{k} {v}" for k, v in sorted(f["by_kind"].items())) + f", restart {f['restarts']}"),
+        ("faults by kind", ", ".join(f"{k} {v}" for k, v in sorted(f["by_kind"].items()) + [("restart", f["restarts"])])),
         ("freezes marked dead / not", f"{f['freezes_marked_dead']} / {f['freezes_not_marked_dead']}"
                                       f" (longer than 2x liveliness, not marked: {f['long_freezes_not_marked_dead']})"),
         ("kills not marked dead", f["kills_not_marked_dead"]),
