@@ -27,20 +27,26 @@ sockaddr_un socket_address(const std::string& path) {
   return addr;
 }
 
-// Reads one line (up to 4 KiB) from fd, waiting at most timeout_ms in total.
-std::optional<std::string> read_line(int fd, int timeout_ms) {
+// Reads one line of at most `max_bytes` from fd (one request or one answer per connection, so reading past the
+// newline loses nothing), waiting at most timeout_ms for each chunk. An answer to `status` is about 200 bytes per
+// robot (20 KB at 100 robots), so answers get a far larger limit than requests.
+std::optional<std::string> read_line(int fd, int timeout_ms, std::size_t max_bytes) {
   std::string line;
-  char c = 0;
-  while (line.size() < 4096) {
+  char chunk[65536];
+  while (line.size() < max_bytes) {
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, timeout_ms) <= 0) return std::nullopt;
-    const ssize_t n = ::read(fd, &c, 1);
+    const ssize_t n = ::read(fd, chunk, sizeof chunk);
     if (n <= 0) return line.empty() ? std::nullopt : std::optional<std::string>(line);
-    if (c == '\n') return line;
-    line.push_back(c);
+    const char* end = static_cast<const char*>(std::memchr(chunk, '\n', static_cast<std::size_t>(n)));
+    line.append(chunk, static_cast<std::size_t>((end ? end : chunk + n) - chunk));
+    if (end) return line.size() <= max_bytes ? std::optional<std::string>(line) : std::nullopt;
   }
   return std::nullopt;
 }
+
+constexpr std::size_t kMaxRequestBytes = 4096;
+constexpr std::size_t kMaxAnswerBytes = 256u << 20;
 
 void write_all(int fd, const std::string& text) {
   std::size_t done = 0;
@@ -92,7 +98,7 @@ std::optional<std::string> ControlServer::accept_request() {
   }
   client_fd_ = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
   if (client_fd_ < 0) return std::nullopt;
-  auto line = read_line(client_fd_, 1000);
+  auto line = read_line(client_fd_, 1000, kMaxRequestBytes);
   if (!line) {
     ::close(client_fd_);
     client_fd_ = -1;
@@ -145,7 +151,7 @@ nlohmann::json send_control(std::optional<pid_t> pid, const std::string& request
     throw std::runtime_error("no swarm run answers at " + path);
   }
   write_all(fd, request + "\n");
-  const auto line = read_line(fd, 15000);
+  const auto line = read_line(fd, 15000, kMaxAnswerBytes);
   ::close(fd);
   if (!line) throw std::runtime_error("the swarm run " + std::to_string(*pid) + " did not answer");
   return nlohmann::json::parse(*line);

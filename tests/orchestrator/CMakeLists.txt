@@ -5,6 +5,7 @@ swarm_add_test(test_timeline SOURCES test_timeline.cpp LIBS swarm_orchestration)
 swarm_add_test(test_summary SOURCES test_summary.cpp LIBS swarm_orchestration)
 swarm_add_test(test_domain_lock SOURCES test_domain_lock.cpp LIBS swarm_orchestration)
 swarm_add_test(test_startup_messages SOURCES test_startup_messages.cpp LIBS swarm_orchestration)
+swarm_add_test(test_control SOURCES test_control.cpp LIBS swarm_orchestration)
 # Starts the real `swarm report` and /usr/bin/python3 (no swarm, no DDS).
 swarm_add_test(test_report SOURCES test_report.cpp LIBS swarm_orchestration TIMEOUT 300)
 add_dependencies(test_report swarm)
