@@ -22,7 +22,6 @@
 #include "orchestrator/process.hpp"
 #include "orchestrator/trajectory.hpp"
 #include "robot_agent/node/agent_node.hpp"
-#include "../scoped_env.hpp"
 #include "swarm_cli.hpp"
 
 namespace swarm::testing {
@@ -177,12 +176,10 @@ bool wait_for_shm_cleanup(pid_t pid, std::chrono::seconds timeout) {
 // answering, and takes fb0 over once the world frees it. The world frees fb0 after 8 wall seconds, while a
 // lockstep run without fb0 goes as fast as the host allows (1200 simulated s took 4.5 s on one machine), so the
 // run has no end of its own: once the replacement drives fb0, the test ends it as Ctrl-C would.
-// Over UDP: a SIGKILL that lands while the owner holds a Fast DDS shared-memory lock it shares with the world
-// makes the world abort (docs/robustness.md, the known defect; seen in 1 of 3 runs of this test here when the
-// agents stepped inside the DDS listener, i.e. wrote commands faster). This test is about ownership, which that
-// defect would only make flaky; `Faults.*` kills agents over shared memory.
+// On the default transport (UDPv4 only): before it, a SIGKILL that landed while the owner held a Fast DDS
+// shared-memory lock it shared with the world could make the world abort (docs/robustness.md), and this test ran
+// over UDP to stay about ownership.
 TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
-  const ScopedEnv udp("SWARM_TRANSPORT", "udp");  // for the replacement, started by the test
   const std::string out = fresh_dir("takeover");
   const auto shm_before = shm_files();
   const int domain = test_domain(2);
@@ -195,7 +192,7 @@ TEST(DuplicateAgent, ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) {
 
   StatusProbe probe(domain);
   SwarmCli cli({"run", scenario_path, "--out", out + "/run", "--duration", kDuration, "--domain",
-                std::to_string(domain), "--transport", "udp", "--quiet"},
+                std::to_string(domain), "--quiet"},
                out + "/swarm.log");
   ASSERT_TRUE(probe.wait_for_tick(5, std::chrono::seconds(120))) << read_file(out + "/swarm.log");
   const pid_t original = agent_pid(cli.pid(), "fb0");

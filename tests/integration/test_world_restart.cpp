@@ -14,7 +14,6 @@
 #include "orchestrator/process.hpp"
 #include "orchestrator/run.hpp"
 #include "scenario/scenario.hpp"
-#include "../scoped_env.hpp"
 #include "swarm_cli.hpp"
 
 namespace swarm::testing {
@@ -37,11 +36,8 @@ std::vector<std::string> world_argv(const std::string& out, int domain, const ch
 
 void agents_outlive_a_killed_world_and_drive_its_replacement(const std::string& name, int domain,
                                                               const std::string& run_token) {
-  // Over UDP, for the whole test (the probe, the worlds and the agents inherit it): a SIGKILL can land while the
-  // world holds a Fast DDS shared-memory lock it shares with an agent, and that agent's Fast DDS thread then aborts
-  // on the lock's timeout (seen once in a clean-clone .ci/run; docs/robustness.md, "the world is SIGKILLed"). This test is about the
-  // agents' side of a lost world, which that defect of the shared-memory transport would only make flaky.
-  const ScopedEnv udp("SWARM_TRANSPORT", "udp");
+  // On the default transport (UDPv4 only, no shared memory): a SIGKILL of the world can no longer leave a lock
+  // that an agent's Fast DDS thread times out on (docs/robustness.md, "the world is SIGKILLed").
   const std::string out = fresh_dir(name);
   const auto shm_before = shm_files();
   const scenario::Scenario thesis = scenario::load_scenario(source("experiments/thesis.argos"));
