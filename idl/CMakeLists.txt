@@ -2,40 +2,25 @@
 # topic names and QoS are written down, and the participant factory shared by every process.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(IDL_FILE ${CMAKE_CURRENT_SOURCE_DIR}/swarm_msgs.idl)
-set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/swarm_msgs)
-set(GEN_SOURCES
-  ${GEN_DIR}/swarm_msgs.cxx
-  ${GEN_DIR}/swarm_msgsPubSubTypes.cxx)
-set(GEN_HEADERS
-  ${GEN_DIR}/swarm_msgs.h
-  ${GEN_DIR}/swarm_msgsPubSubTypes.h)
+# fastddsgen -typeros2 of idl/<name>.idl into generated/<name>/; the generated sources go into <out_var>.
+function(swarm_generate_idl name out_var)
+  set(idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/generated/${name})
+  set(sources ${dir}/${name}.cxx ${dir}/${name}PubSubTypes.cxx)
+  add_custom_command(
+    OUTPUT ${sources} ${dir}/${name}.h ${dir}/${name}PubSubTypes.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${dir}
+    COMMAND ${FASTDDSGEN} -typeros2 -replace -d ${dir} ${idl}
+    DEPENDS ${idl}
+    COMMENT "fastddsgen -typeros2 ${name}.idl"
+    VERBATIM)
+  set(${out_var} ${sources} PARENT_SCOPE)
+endfunction()
 
-add_custom_command(
-  OUTPUT ${GEN_SOURCES} ${GEN_HEADERS}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN_DIR}
-  COMMAND ${FASTDDSGEN} -typeros2 -replace -d ${GEN_DIR} ${IDL_FILE}
-  DEPENDS ${IDL_FILE}
-  COMMENT "fastddsgen -typeros2 swarm_msgs.idl"
-  VERBATIM)
-
-# The world <-> orchestrator control types (swarm_control.idl), generated the same way into the same library,
-# so that swarm_msgs.h, which every agent includes, does not change with them.
-set(CONTROL_IDL_FILE ${CMAKE_CURRENT_SOURCE_DIR}/swarm_control.idl)
-set(CONTROL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/swarm_control)
-set(CONTROL_GEN_SOURCES
-  ${CONTROL_GEN_DIR}/swarm_control.cxx
-  ${CONTROL_GEN_DIR}/swarm_controlPubSubTypes.cxx)
-set(CONTROL_GEN_HEADERS
-  ${CONTROL_GEN_DIR}/swarm_control.h
-  ${CONTROL_GEN_DIR}/swarm_controlPubSubTypes.h)
-add_custom_command(
-  OUTPUT ${CONTROL_GEN_SOURCES} ${CONTROL_GEN_HEADERS}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CONTROL_GEN_DIR}
-  COMMAND ${FASTDDSGEN} -typeros2 -replace -d ${CONTROL_GEN_DIR} ${CONTROL_IDL_FILE}
-  DEPENDS ${CONTROL_IDL_FILE}
-  COMMENT "fastddsgen -typeros2 swarm_control.idl"
-  VERBATIM)
+# The wire types every process includes, and the world <-> orchestrator control types (swarm_control.idl) apart
+# from them, in the same library, so that swarm_msgs.h, which every agent includes, does not change with those.
+swarm_generate_idl(swarm_msgs GEN_SOURCES)
+swarm_generate_idl(swarm_control CONTROL_GEN_SOURCES)
 
 add_library(swarm_msgs STATIC ${GEN_SOURCES} ${CONTROL_GEN_SOURCES})
 target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

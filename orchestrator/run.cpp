@@ -282,15 +282,17 @@ nlohmann::json read_json(const std::string& path) {
   }
 }
 
-// Stops every process of the run and removes what the ones that did not exit cleanly left in /dev/shm.
-void stop_and_clean(ProcessGroup& processes) {
+// Stops every process of the run and removes what the ones that did not exit cleanly left in /dev/shm; returns
+// how many files that was.
+std::size_t stop_and_clean(ProcessGroup& processes) {
   processes.stop_all(std::chrono::milliseconds(3000));
   const wire::ShmCleanupReport cleanup = wire::clean_stale_shm(processes.unclean_exit_pids());
   const wire::ShmCleanupReport orphans = wire::remove_orphan_ports();
-  if (!cleanup.removed.empty() || !orphans.removed.empty()) {
-    spdlog::info("removed {} stale shared-memory files left by processes that did not exit cleanly",
-                 cleanup.removed.size() + orphans.removed.size());
+  const std::size_t removed = cleanup.removed.size() + orphans.removed.size();
+  if (removed > 0) {
+    spdlog::info("removed {} stale shared-memory files left by processes that did not exit cleanly", removed);
   }
+  return removed;
 }
 
 }  // namespace
@@ -569,13 +571,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   fault_gate.reset();
 
   // ---- stop everything, leave nothing behind --------------------------------------------------------------
-  processes.stop_all(std::chrono::milliseconds(3000));
-  const wire::ShmCleanupReport cleanup = wire::clean_stale_shm(processes.unclean_exit_pids());
-  const wire::ShmCleanupReport orphans = wire::remove_orphan_ports();
-  if (!cleanup.removed.empty() || !orphans.removed.empty()) {
-    spdlog::info("removed {} stale shared-memory files left by processes that did not exit cleanly",
-                 cleanup.removed.size() + orphans.removed.size());
-  }
+  const std::size_t stale_shm_removed = stop_and_clean(processes);
 
   const ChildExit world_exit = *processes.child(world_index).exit;
   nlohmann::json process_list = nlohmann::json::array();
@@ -615,7 +611,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   summary["transport"] = wire::to_string(*transport);
   // Fast DDS files in /dev/shm that no live process held once everything had stopped, removed here: 0 when
   // every participant (the discovery server's too) closed cleanly.
-  summary["stale_shm_removed"] = cleanup.removed.size() + orphans.removed.size();
+  summary["stale_shm_removed"] = stale_shm_removed;
   summary["faults"]["injected"] = supervisor.injected();
   summary["faults"]["agent_exits"] = supervisor.exits();
   std::ofstream(options.out_dir + "/summary.json") << summary.dump(2) << "\n";

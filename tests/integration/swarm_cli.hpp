@@ -203,6 +203,32 @@ inline pid_t agent_pid(pid_t orchestrator, const std::string& robot) {
   return -1;
 }
 
+// A scenario of `foot_bots` foot-bots running the thesis' spring_damper_line, placed uniformly in a square arena of
+// side `arena` m, written to `path`. For tests about robot counts, not about behaviour.
+inline void write_line_scenario(const std::string& path, int foot_bots, int arena) {
+  const int half = arena / 2 - 1;
+  std::ofstream(path) << R"(<?xml version="1.0" ?>
+<argos-configuration>
+  <framework><system threads="0"/><experiment length="5" ticks_per_second="10" random_seed="1"/></framework>
+  <controllers>
+    <spring_damper_line id="sdl"><actuators><differential_steering implementation="default"/>
+      <range_and_bearing implementation="default"/></actuators><sensors><positioning implementation="default"/>
+      <footbot_proximity implementation="default"/><range_and_bearing implementation="medium" medium="rab"/>
+      </sensors><params k="7" c="1" lambda="4" d0="1"/></spring_damper_line>
+  </controllers>
+  <arena size=")" << arena << "," << arena << R"(,4" center="0,0,2">
+    <distribute><position method="uniform" min=")" << -half << "," << -half << R"(,0" max=")" << half << ","
+                      << half << R"(,0"/>
+      <orientation method="uniform" min="0,0,0" max="360,0,0"/><entity quantity=")" << foot_bots
+                      << R"(" max_trials="1000">
+      <foot-bot id="fb" rab_range="3"><controller config="sdl"/></foot-bot></entity></distribute>
+  </arena>
+  <physics_engines><dynamics2d id="dyn2d" iterations="10"/></physics_engines>
+  <media><range_and_bearing id="rab" check_occlusions="true" noise_std_dev="0" packet_drop_prob="0"/></media>
+</argos-configuration>
+)";
+}
+
 // The entry of robot `id` in summary.json's "robots", or null.
 inline const nlohmann::json& robot_entry(const nlohmann::json& summary, const std::string& id) {
   for (const auto& r : summary["robots"]) {

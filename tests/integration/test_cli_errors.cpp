@@ -77,24 +77,7 @@ TEST(CliErrors, NanScenarioNumber) {
 // the agents of fb255 on exited at start-up and the run waited for them.
 TEST(CliErrors, RobotCountBeyondTheControllersIndex) {
   const std::string path = fresh_dir("cli_count") + "/count.argos";
-  std::ofstream(path) << R"(<?xml version="1.0" ?>
-<argos-configuration>
-  <framework><system threads="0"/><experiment length="5" ticks_per_second="10" random_seed="1"/></framework>
-  <controllers>
-    <spring_damper_line id="sdl"><actuators><differential_steering implementation="default"/>
-      <range_and_bearing implementation="default"/></actuators><sensors><positioning implementation="default"/>
-      <footbot_proximity implementation="default"/><range_and_bearing implementation="medium" medium="rab"/>
-      </sensors><params k="7" c="1" lambda="4" d0="1"/></spring_damper_line>
-  </controllers>
-  <arena size="40,40,4" center="0,0,2">
-    <distribute><position method="uniform" min="-19,-19,0" max="19,19,0"/>
-      <orientation method="uniform" min="0,0,0" max="360,0,0"/><entity quantity="300" max_trials="1000">
-      <foot-bot id="fb" rab_range="3"><controller config="sdl"/></foot-bot></entity></distribute>
-  </arena>
-  <physics_engines><dynamics2d id="dyn2d" iterations="10"/></physics_engines>
-  <media><range_and_bearing id="rab" check_occlusions="true" noise_std_dev="0" packet_drop_prob="0"/></media>
-</argos-configuration>
-)";
+  write_line_scenario(path, 300, 40);
   expect_clean_refusal({"count", path,
                         path + ": robot 'fb255': controller 'spring_damper_line' cannot drive it: index 255 does not "
                                "fit the one-byte range-and-bearing index (0..254) (and 44 more robots)"});

@@ -146,24 +146,7 @@ TEST(Startup, LaunchDeadlineNamesTheRobotsThatNeverConnected) {
 // Beyond 20 robots the line names the first 20 and counts the rest.
 TEST(Startup, LaunchDeadlineCountsBeyondTwentyRobots) {
   const std::string path = fresh_dir("startup_many_scenario") + "/many.argos";
-  std::ofstream(path) << R"(<?xml version="1.0" ?>
-<argos-configuration>
-  <framework><system threads="0"/><experiment length="5" ticks_per_second="10" random_seed="1"/></framework>
-  <controllers>
-    <spring_damper_line id="sdl"><actuators><differential_steering implementation="default"/>
-      <range_and_bearing implementation="default"/></actuators><sensors><positioning implementation="default"/>
-      <footbot_proximity implementation="default"/><range_and_bearing implementation="medium" medium="rab"/>
-      </sensors><params k="7" c="1" lambda="4" d0="1"/></spring_damper_line>
-  </controllers>
-  <arena size="12,12,4" center="0,0,2">
-    <distribute><position method="uniform" min="-5,-5,0" max="5,5,0"/>
-      <orientation method="uniform" min="0,0,0" max="360,0,0"/><entity quantity="25" max_trials="1000">
-      <foot-bot id="fb" rab_range="3"><controller config="sdl"/></foot-bot></entity></distribute>
-  </arena>
-  <physics_engines><dynamics2d id="dyn2d" iterations="10"/></physics_engines>
-  <media><range_and_bearing id="rab" check_occlusions="true" noise_std_dev="0" packet_drop_prob="0"/></media>
-</argos-configuration>
-)";
+  write_line_scenario(path, 25, 12);
   const int domain = test_domain(5);
   const std::string bins = bin_dir("many", "exec sleep 1000");
   const StartupRun run = run_startup("many", path, bins, domain, {"--launch-timeout", "5", "--discovery", "simple"});
