@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -26,39 +27,26 @@ namespace {
 namespace msg = swarm_msgs::msg;
 using Clock = std::chrono::steady_clock;
 
-// The newest readings sample, handed from the DDS listener thread to the control loop.
-template <class Sample>
-class Mailbox {
+// Wakes the agent's main thread from a Fast DDS thread: its command writer matched, or the robot was lost.
+class Wakeup {
  public:
-  void put(const Sample& sample) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      latest_ = sample;
-    }
-    ready_.notify_one();
-  }
-  // Ends the current or next take() early, with or without a sample.
-  void wake() {
+  void notify() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       woken_ = true;
     }
     ready_.notify_one();
   }
-  // Waits up to `timeout` for a sample; the control loop also needs to wake to see a stop request.
-  std::optional<Sample> take(std::chrono::milliseconds timeout) {
+  // Waits up to `timeout` for a notify(); the main thread also wakes to see a stop request and the world's silence.
+  void wait(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    ready_.wait_for(lock, timeout, [this] { return latest_.has_value() || woken_; });
+    ready_.wait_for(lock, timeout, [this] { return woken_; });
     woken_ = false;
-    std::optional<Sample> out;
-    out.swap(latest_);
-    return out;
   }
 
  private:
   std::mutex mutex_;
   std::condition_variable ready_;
-  std::optional<Sample> latest_;
   bool woken_ = false;
 };
 
@@ -244,23 +232,118 @@ void report(const AgentOptions& options, std::uint64_t answered, const ReadingsF
   }
 }
 
-// The control loop, the same for both kinds: wait for readings, step the controller, answer with the tick.
-// It runs in its own thread, not in the DDS listener, and the listener only copies. Stepping inside the listener
-// saves a wake-up per tick (measured: about 15 % more lockstep ticks/s at 100 agents); it was tried three times
-// and reverted each time after the test that SIGKILLs an owner agent
-// (DuplicateAgent.ReplacementWaitsOutTheKilledOwnerThenTakesTheRobotOver) failed:
-// - the replacement never took the robot over: the test's own fault, since fixed (its lockstep run ended before
-//   the world's 8 s liveliness timeout freed the robot, once agents or the host were fast enough);
-// - twice, the world aborted on a Fast DDS interprocess lock timeout right after the kill: a kill that lands
-//   while the agent holds a shared-memory lock it shares with the world (docs/robustness.md, known defect). Its
-//   chance grows with the rate of command writes, and a faster loop writes more often: 1 of 3 runs (2026-12-17)
-//   against none seen with this design. So the short callback stays while that defect is there.
+// One robot's answers, the same for both kinds: a reading in, the controller stepped, the answer written with the
+// reading's tick. The reader's listener thread calls answer() for every reading it takes, so a reading costs one
+// wake-up (the transport's receive thread) instead of two (that one, then a control thread's): this was tried three
+// times while the default transport had shared memory, and reverted each time, because a faster writer made the
+// world's shared-memory lock defect (docs/robustness.md) likelier; over UDPv4 no process holds a lock another waits
+// on. The main thread only replays a reading taken before the command writer matched, notices the world's
+// silence, and ends the loop.
+template <class SensorsMsg, class CommandMsg, class Controller, class Commands>
+class Responder {
+ public:
+  Responder(const AgentOptions& options, Controller& controller, Commands& commands, OwnerWatch& owner,
+            Wakeup& wakeup)
+      : options_(options), controller_(controller), commands_(commands), owner_(owner), wakeup_(wakeup) {}
+
+  // On the reader's listener thread.
+  void answer(const SensorsMsg& sample) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_reading_ = Clock::now();
+    if (world_lost_) {
+      world_lost_ = false;
+      spdlog::info("{}: readings again at tick {}", options_.robot_id, sample.tick());
+    }
+    answer_locked(sample);
+  }
+  // On the main thread: answers the reading that came before the world could hear this agent, once it can.
+  void answer_unheard() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!unheard_ || commands_.matched() == 0) return;
+    const SensorsMsg sample = std::move(*unheard_);
+    unheard_.reset();
+    answer_locked(sample);
+  }
+  // On the main thread: says once when the world has been silent for the agent's world timeout.
+  void check_world() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (last_tick_ && !world_lost_ &&
+        std::chrono::duration<double>(Clock::now() - last_reading_).count() > options_.world_timeout) {
+      world_lost_ = true;
+      spdlog::warn("{}: no readings for {:.1f} s; waiting for the world to come back", options_.robot_id,
+                   options_.world_timeout);
+    }
+  }
+  bool lost_robot() const { return lost_robot_.load(); }
+  std::uint64_t answered() const { return answered_.load(); }
+
+ private:
+  void answer_locked(const SensorsMsg& sample) {
+    if (lost_robot_) return;
+    if (commands_.matched() == 0) {
+      // Discovery matches each direction on its own: readings can come before this agent's command writer has
+      // found the world's reader, and an answer written then would reach nobody (volatile). The newest such
+      // reading is kept and answered as soon as the writer matches (the writer's callback wakes the main
+      // thread), rather than when a lockstep world writes it again (repair_readings in world_server.cpp).
+      if (!unheard_) {
+        spdlog::debug("{}: readings at tick {} before the world can hear this agent; answered once it can",
+                      options_.robot_id, sample.tick());
+      }
+      unheard_ = sample;
+      return;
+    }
+    unheard_.reset();
+    const bool was_contested = owner_.contested();
+    if (const auto winner = owner_.lost_to(sample.owner())) {
+      spdlog::error("another agent owns {} (pid {}); exiting", options_.robot_id, *winner);
+      lost_robot_ = true;
+      wakeup_.notify();
+      return;
+    }
+    if (owner_.contested() && !was_contested) {
+      spdlog::info("{}: the world takes commands from agent pid {}; answering until it is seen alive",
+                   options_.robot_id, sample.owner().pid());
+    }
+    if (last_tick_ && sample.tick() == *last_tick_) {
+      // The world wrote this tick again: it has not seen the answer (the repair of world_server.cpp).
+      // Write the same answer again; a repeated answer changes nothing at the world.
+      if (last_command_) commands_.write(*last_command_);
+      return;
+    }
+    if (last_tick_ && sample.time() < last_time_) {
+      spdlog::info("{}: the world restarted (tick {} after {})", options_.robot_id, sample.tick(), *last_tick_);
+    }
+    last_tick_ = sample.tick();
+    last_time_ = sample.time();
+    const auto actions = controller_.step(to_readings(sample));
+    last_command_ = to_command(options_.robot_id, sample.tick(), actions);
+    commands_.write(*last_command_);
+    ++answered_;
+  }
+
+  const AgentOptions& options_;
+  Controller& controller_;
+  Commands& commands_;
+  OwnerWatch& owner_;
+  Wakeup& wakeup_;
+  std::mutex mutex_;  // one answer at a time: the listener's, or the main thread's replay
+  std::optional<std::uint32_t> last_tick_;
+  double last_time_ = -1;
+  Clock::time_point last_reading_ = Clock::now();
+  bool world_lost_ = false;
+  std::optional<CommandMsg> last_command_;  // the answer to last_tick_
+  std::optional<SensorsMsg> unheard_;       // the newest reading that came before the world could hear this agent
+  std::atomic<bool> lost_robot_{false};
+  std::atomic<std::uint64_t> answered_{0};
+};
+
 template <class SensorsMsg, class SensorsType, class CommandMsg, class CommandType, class Controller>
 int control_loop(const AgentOptions& options, Controller& controller, const std::atomic<bool>& stop) {
-  // Declared before the participant, whose Fast DDS threads call into it until the participant is gone.
+  using Commands = wire::Writer<CommandMsg, CommandType>;
+  // Declared before the participant, whose Fast DDS threads call into them until the participant is gone.
   ReadingsFilter filter(options.run_token, std::chrono::duration_cast<Clock::duration>(
                                                std::chrono::duration<double>(options.world_timeout)));
-  Mailbox<SensorsMsg> mailbox;
+  Wakeup wakeup;
   wire::ParticipantOptions participant_options{options.domain, "swarm_agent_" + options.robot_id};
   participant_options.on_participant = [&filter](const wire::ParticipantAnnouncement& announced) {
     if (announced.status == wire::ParticipantAnnouncement::Status::Left) {
@@ -270,12 +353,14 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
     }
   };
   wire::Participant participant(participant_options);
-  // A reading taken before the world could hear this agent is answered once it can (below).
-  wire::Writer<CommandMsg, CommandType> commands(participant, wire::command_topic(options.robot_id),
-                                                 wire::command_writer_qos(),
-                                                 [&mailbox](int matched) { if (matched > 0) mailbox.wake(); });
-  // Only the readings of the writer the filter is attached to reach the control loop (docs/wire.md, "Whose
-  // readings an agent takes"); the first dropped sample of each other writer is logged, all are counted.
+  // A reading taken before the world could hear this agent is answered once it can (Responder).
+  Commands commands(participant, wire::command_topic(options.robot_id), wire::command_writer_qos(),
+                    [&wakeup](int matched) { if (matched > 0) wakeup.notify(); });
+  OwnerWatch owner(guid_prefix(participant));
+  // Before the reader, whose listener calls it: destroyed after the reader is.
+  Responder<SensorsMsg, CommandMsg, Controller, Commands> responder(options, controller, commands, owner, wakeup);
+  // Only the readings of the writer the filter is attached to are answered (docs/wire.md, "Whose readings an
+  // agent takes"); the first dropped sample of each other writer is logged, all are counted.
   typename wire::Reader<SensorsMsg, SensorsType>::WriterAware hooks;
   hooks.on_sample = [&](const SensorsMsg& sample, const eprosima::fastdds::dds::SampleInfo& info) {
     const WriterGuid writer = writer_of(info);
@@ -285,7 +370,7 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
         spdlog::info("{}: taking readings from writer {} (tick {})", options.robot_id, to_string(writer),
                      sample.tick());
       }
-      mailbox.put(sample);
+      responder.answer(sample);
     } else if (verdict.first_from_writer) {
       spdlog::warn("{}: ignoring readings from writer {}: {} (its tick {})", options.robot_id, to_string(writer),
                    why(verdict.drop), sample.tick());
@@ -299,76 +384,21 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
   wire::Reader<SensorsMsg, SensorsType> sensors(participant, wire::sensors_topic(options.robot_id),
                                                 wire::sensors_reader_qos(), std::move(hooks));
   spdlog::info("{}: controller '{}' ready", options.robot_id, options.controller);
-  OwnerWatch owner(guid_prefix(participant));
 
-  std::optional<std::uint32_t> last_tick;
-  double last_time = -1;
-  auto last_reading = Clock::now();
-  bool world_lost = false;
-  std::uint64_t answered = 0;
-  std::optional<CommandMsg> last_command;  // the answer to last_tick
-  std::optional<SensorsMsg> unheard;  // the newest reading that came before the world could hear this agent
-  while (!stop) {
-    std::optional<SensorsMsg> sample = mailbox.take(std::chrono::milliseconds(100));
-    if (!sample && unheard && commands.matched() > 0) sample.swap(unheard);
-    if (!sample) {
-      if (last_tick && !world_lost &&
-          std::chrono::duration<double>(Clock::now() - last_reading).count() > options.world_timeout) {
-        world_lost = true;
-        spdlog::warn("{}: no readings for {:.1f} s; waiting for the world to come back", options.robot_id,
-                     options.world_timeout);
-      }
-      continue;
-    }
-    last_reading = Clock::now();
-    if (world_lost) {
-      world_lost = false;
-      spdlog::info("{}: readings again at tick {}", options.robot_id, sample->tick());
-    }
-    if (commands.matched() == 0) {
-      // Discovery matches each direction on its own: readings can come before this agent's command writer has
-      // found the world's reader, and an answer written then would reach nobody (volatile). The newest such
-      // reading is kept and answered as soon as the writer matches (the writer's callback wakes the mailbox),
-      // rather than when a lockstep world writes it again (repair_readings in world_server.cpp).
-      if (!unheard) {
-        spdlog::debug("{}: readings at tick {} before the world can hear this agent; answered once it can",
-                      options.robot_id, sample->tick());
-      }
-      unheard = std::move(sample);
-      continue;
-    }
-    unheard.reset();
-    const bool was_contested = owner.contested();
-    if (const auto winner = owner.lost_to(sample->owner())) {
-      spdlog::error("another agent owns {} (pid {}); exiting", options.robot_id, *winner);
-      // It answered at least one tick while contesting, with its writer matched, so the world heard it and
-      // reports a second writer. Under SWARM_DELIVERY=reliable, the answer may still be waiting for a repair:
-      // let it be acknowledged before the writer goes away (best effort returns at once).
-      commands.wait_for_acknowledgments(std::chrono::seconds(1));
-      report(options, answered, filter);
-      return kExitAnotherAgentOwnsRobot;
-    }
-    if (owner.contested() && !was_contested) {
-      spdlog::info("{}: the world takes commands from agent pid {}; answering until it is seen alive",
-                   options.robot_id, sample->owner().pid());
-    }
-    if (last_tick && sample->tick() == *last_tick) {
-      // The world wrote this tick again: it has not seen the answer (the repair of world_server.cpp).
-      // Write the same answer again; a repeated answer changes nothing at the world.
-      if (last_command) commands.write(*last_command);
-      continue;
-    }
-    if (last_tick && sample->time() < last_time) {
-      spdlog::info("{}: the world restarted (tick {} after {})", options.robot_id, sample->tick(), *last_tick);
-    }
-    last_tick = sample->tick();
-    last_time = sample->time();
-    const auto actions = controller.step(to_readings(*sample));
-    last_command = to_command(options.robot_id, sample->tick(), actions);
-    commands.write(*last_command);
-    ++answered;
+  while (!stop && !responder.lost_robot()) {
+    wakeup.wait(std::chrono::milliseconds(100));
+    responder.answer_unheard();
+    responder.check_world();
   }
-  report(options, answered, filter);
+  if (responder.lost_robot()) {
+    // It answered at least one tick while contesting, with its writer matched, so the world heard it and reports
+    // a second writer. Under SWARM_DELIVERY=reliable, the answer may still be waiting for a repair: let it be
+    // acknowledged before the writer goes away (best effort returns at once).
+    commands.wait_for_acknowledgments(std::chrono::seconds(1));
+    report(options, responder.answered(), filter);
+    return kExitAnotherAgentOwnsRobot;
+  }
+  report(options, responder.answered(), filter);
   return 0;
 }
 
