@@ -561,8 +561,7 @@ class Server {
     if (barrier_.slots[i].owner.claimed) release_owner_locked(i, "was silenced by the fault schedule");
     if (!world_.alive(i)) return;
     world_.set_alive(i, false);
-    events_.push_back({{"tick", world_.tick()}, {"time", world_.time()}, {"robot", world_.robot(i).id},
-                       {"event", "dead"}});
+    record_event(world_.tick(), world_.time(), i, "dead");
     spdlog::warn("{} is dead: silenced by the fault schedule {} ticks ago (tick {})", world_.robot(i).id,
                  gate_book_->dead_after_ticks(), world_.tick());
   }
@@ -736,8 +735,7 @@ class Server {
       return;  // the normal start, not an event
     }
     spdlog::info("{} is now driven by agent pid {} (tick {})", world_.robot(i).id, pid, barrier_.tick);
-    events_.push_back({{"tick", barrier_.tick}, {"time", barrier_.tick * world_.tick_period()},
-                       {"robot", world_.robot(i).id}, {"event", "owner"}, {"pid", pid}});
+    record_event(barrier_.tick, barrier_.tick * world_.tick_period(), i, "owner", pid);
   }
 
   void refuse_writer(std::size_t i, const dds::InstanceHandle_t& writer, std::uint32_t pid) {
@@ -747,8 +745,7 @@ class Server {
     owner.refused.push_back(writer);
     spdlog::warn("{}: commands from a second writer (pid {}) rejected: the robot is driven by agent pid {}",
                  world_.robot(i).id, pid, owner.pid);
-    events_.push_back({{"tick", barrier_.tick}, {"time", barrier_.tick * world_.tick_period()},
-                       {"robot", world_.robot(i).id}, {"event", "second_writer_rejected"}, {"pid", pid}});
+    record_event(barrier_.tick, barrier_.tick * world_.tick_period(), i, "second_writer_rejected", pid);
   }
 
   // The owner's writer left or lost its DDS liveliness: the robot is free, and the next valid command claims it
@@ -768,8 +765,7 @@ class Server {
     Ownership& owner = barrier_.slots[i].owner;
     spdlog::info("{}: its agent (pid {}) {}; the next agent to send a valid command drives it", world_.robot(i).id,
                  owner.pid, how);
-    events_.push_back({{"tick", barrier_.tick}, {"time", barrier_.tick * world_.tick_period()},
-                       {"robot", world_.robot(i).id}, {"event", "owner_released"}, {"pid", owner.pid}});
+    record_event(barrier_.tick, barrier_.tick * world_.tick_period(), i, "owner_released", owner.pid);
     owner = Ownership{};
   }
 
@@ -1018,8 +1014,7 @@ class Server {
       if (alive == was_alive) continue;
       if (!alive && !slot.heard) continue;  // not started yet: the start-up wait covers it
       world_.set_alive(i, alive);
-      events_.push_back({{"tick", world_.tick()}, {"time", world_.time()}, {"robot", world_.robot(i).id},
-                         {"event", alive ? "alive" : "dead"}});
+      record_event(world_.tick(), world_.time(), i, alive ? "alive" : "dead");
       if (alive) {
         spdlog::info("{} is back (tick {})", world_.robot(i).id, world_.tick());
       } else {
@@ -1382,6 +1377,21 @@ class Server {
     return out;
   }
 
+  void record_event(std::uint32_t tick, double time, std::size_t robot, const char* what,
+                    std::optional<std::uint32_t> pid = std::nullopt) {
+    events_.push_back(Event{tick, time, robot, what, pid});
+  }
+
+  nlohmann::json events_json() const {
+    nlohmann::json out = nlohmann::json::array();
+    for (const Event& e : events_) {
+      nlohmann::json event{{"tick", e.tick}, {"time", e.time}, {"robot", world_.robot(e.robot).id}, {"event", e.what}};
+      if (e.pid) event["pid"] = *e.pid;
+      out.push_back(std::move(event));
+    }
+    return out;
+  }
+
   void write_result(bool completed) {
     nlohmann::json result;
     result["scenario"] = scenario_.file;
@@ -1440,7 +1450,7 @@ class Server {
     }
     result["robots"] = robots;
     result["network"] = network_totals_json();
-    result["events"] = events_;
+    result["events"] = events_json();
     std::ofstream(options_.out_dir + "/world_result.json") << result.dump(2) << "\n";
   }
 
@@ -1463,7 +1473,17 @@ class Server {
   std::condition_variable gate_answered_;
   std::optional<msg::FaultGateDone> gate_done_;
   std::optional<std::string> fatal_;  // why the run failed (step loop only)
-  nlohmann::json events_ = nlohmann::json::array();
+  // What happened to the robots (world_result.json "events"), kept as plain values until the result is written:
+  // a long chaos run records four per kill and restart, and as nlohmann::json objects they took 640 bytes each
+  // (most of the world's memory growth in a 30-minute soak, docs/robustness.md), as these about 40.
+  struct Event {
+    std::uint32_t tick = 0;
+    double time = 0;
+    std::size_t robot = 0;
+    const char* what = "";  // a string literal
+    std::optional<std::uint32_t> pid;
+  };
+  std::vector<Event> events_;
   wire::Participant participant_;  // declared before the readers and writers it owns
   std::vector<std::unique_ptr<FootBotSensorsWriter>> foot_bot_writers_;
   std::vector<std::unique_ptr<EyeBotSensorsWriter>> eye_bot_writers_;
