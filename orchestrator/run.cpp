@@ -180,21 +180,25 @@ class StatusWatcher {
 class StartupWatch {
  public:
   StartupWatch(ProcessGroup& processes, std::size_t world_index, const scenario::Scenario& scenario,
-               StatusWatcher& status, std::string out_dir, Clock::time_point started, double launch_timeout)
+               StatusWatcher& status, FaultGateServer* fault_gate, std::string out_dir, Clock::time_point started,
+               double launch_timeout)
       : processes_(processes),
         world_index_(world_index),
         scenario_(scenario),
         status_(status),
+        fault_gate_(fault_gate),
         out_dir_(std::move(out_dir)),
         started_(started),
         launch_timeout_(launch_timeout),
         deadline_(started + std::chrono::duration_cast<Clock::duration>(
                                 std::chrono::duration<double>(launch_timeout))) {}
 
-  // The run has started: the world reported a tick past 0 (or finished), or completed and exited.
+  // The run has started: the world reported a tick past 0 (or finished), stopped at a fault gate (tick 0's
+  // scheduled faults are the watch loop's to apply), or completed and exited.
   bool started() {
     msg::WorldStatus s;
     if (status_.latest(s)) return true;
+    if (fault_gate_ != nullptr && fault_gate_->world_has_gated()) return true;
     const Child& world = processes_.child(world_index_);
     return world.exit && !world.exit->signaled && world.exit->code == 0;
   }
@@ -251,6 +255,7 @@ class StartupWatch {
   std::size_t world_index_;
   const scenario::Scenario& scenario_;
   StatusWatcher& status_;
+  FaultGateServer* fault_gate_;  // null: no scheduled faults in lockstep
   std::string out_dir_;
   Clock::time_point started_;
   double launch_timeout_;
@@ -467,7 +472,7 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
       fault_gate = std::make_unique<FaultGateServer>(domain, scenario);
     } catch (const std::exception& e) {
       std::cerr << "swarm: error: " << e.what() << "\n";
-      processes.stop_all(std::chrono::milliseconds(2000));
+      stop_and_clean(processes);
       return 1;
     }
   }
@@ -475,7 +480,8 @@ int run_experiment(const RunOptions& options, const std::atomic<bool>& stop) {
   // ---- start-up: until every agent has answered tick 0 ------------------------------------------------------
   {
     const bool tty = ::isatty(STDERR_FILENO) != 0;
-    StartupWatch watch(processes, world_index, scenario, status, options.out_dir, started, launch_timeout);
+    StartupWatch watch(processes, world_index, scenario, status, fault_gate.get(), options.out_dir, started,
+                       launch_timeout);
     auto next_progress = Clock::now();
     bool drawn = false;  // a progress line is on the terminal
     // Ctrl-C here is the watch loop's to handle, as during the run.

@@ -195,6 +195,11 @@ FaultGateServer::~FaultGateServer() {
 
 int FaultGateServer::fd() const { return pipe_[0]; }
 
+bool FaultGateServer::world_has_gated() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return waiting_.has_value();
+}
+
 void FaultGateServer::serve(Supervisor& supervisor) {
   char drain[64];
   while (::read(pipe_[0], drain, sizeof drain) > 0) {

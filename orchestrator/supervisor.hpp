@@ -87,6 +87,9 @@ class FaultGateServer {
   int fd() const;
   // Applies the faults of the newest gate, if it has not been answered yet, and answers it.
   void serve(Supervisor& supervisor);
+  // The world has stopped at a gate: it gates only once every agent is connected, so its start-up is over (a
+  // fault at time 0 gates tick 0, before any agent has answered).
+  bool world_has_gated();
 
  private:
   struct Wire;

@@ -80,7 +80,7 @@ bool every_log_holds(const std::string& out, const std::string& text, int times,
 TEST(AgentSurvival, LongFreezesAndKillsMidBurstCostOnlyTheirRobotOnTheDefaultTransport) {
   const std::string out = fresh_dir("agent_survival");
   const auto shm_before = shm_files();
-  const int domain = test_domain(41);
+  const int domain = test_domain(51);
   StatusProbe probe(domain);
   // Lockstep, as long as it takes: the world runs as fast as its agents answer, so a kill lands among bursts of
   // command writes, and a frozen agent is the one the barrier waits for until it is marked dead.
@@ -156,7 +156,7 @@ TEST(AgentSurvival, LongFreezesAndKillsMidBurstCostOnlyTheirRobotOnTheDefaultTra
 TEST(AgentSurvival, AFrozenWorldAbortsNoAgentAndTheRunGoesOnWhenItContinues) {
   const std::string out = fresh_dir("world_frozen");
   const auto shm_before = shm_files();
-  const int domain = test_domain(43);
+  const int domain = test_domain(53);
   StatusProbe probe(domain);
   SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--mode", "realtime", "--duration", "20",
                 "--domain", std::to_string(domain), "--quiet"},
@@ -197,7 +197,7 @@ TEST(AgentSurvival, AFrozenWorldAbortsNoAgentAndTheRunGoesOnWhenItContinues) {
 TEST(AgentSurvival, AFloodingAndANeverReadingAgentCostOnlyTheirOwnRobot) {
   const std::string out = fresh_dir("hostile_agents");
   const auto shm_before = shm_files();
-  const int domain = test_domain(47);
+  const int domain = test_domain(57);
   StatusProbe probe(domain);
   SwarmCli cli({"run", source("experiments/thesis.argos"), "--out", out, "--mode", "realtime", "--duration", "16",
                 "--domain", std::to_string(domain), "--quiet"},

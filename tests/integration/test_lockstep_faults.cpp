@@ -175,5 +175,24 @@ TEST(LockstepFaults, ChaosFaultsHappenAtTheirTicksAndARerunIsIdentical) {
   EXPECT_EQ(without_wall_clock(first.summary["faults"]), without_wall_clock(second.summary["faults"]));
 }
 
+// A fault at time 0 gates tick 0, before any agent has answered: the world has every agent connected by then, so
+// this is the run's first fault, not a start-up failure (the orchestrator's start-up watch used to take fb3's
+// scheduled death for one, and the gate went unanswered for its 10 s).
+TEST(LockstepFaults, AFaultAtTimeZeroHappensAtTickZero) {
+  const std::string dir = fresh_dir("lockstep_faults_t0");
+  const std::string scenario = thesis_with(dir, "thesis_fault_at_0.argos", R"(
+      <fault time="0" action="kill" robot="fb3"/>
+      <fault time="2" action="restart" robot="fb3"/>)");
+  const RunResult run = run_once("lockstep_faults_t0_run", scenario, test_domain(35), "5");
+  ASSERT_TRUE(run.summary["completed"].get<bool>()) << read_file(run.out + "/swarm.log");
+  const auto& injected = run.summary["faults"]["injected"];
+  ASSERT_EQ(injected.size(), 2u) << injected.dump();
+  EXPECT_EQ(injected[0]["action"], "kill");
+  EXPECT_EQ(injected[0]["tick"], 0);
+  EXPECT_EQ(injected[1]["action"], "restart");
+  EXPECT_EQ(injected[1]["tick"], 20);
+  EXPECT_EQ(first_event(run.world["events"], "fb3", "dead"), 10);  // 1 s of liveliness at 10 ticks/s
+}
+
 }  // namespace
 }  // namespace swarm::testing
