@@ -269,6 +269,14 @@ class Counters:
         return [y - x for x, y in zip(v0, v1)]
 
 
+def repository_relative(argv):
+    """The command line as it can be committed: paths inside the repository relative to its root."""
+    def rel(arg):
+        absolute = os.path.abspath(arg) if os.path.exists(arg) else arg
+        return os.path.relpath(absolute, ROOT) if absolute.startswith(ROOT + os.sep) else arg
+    return " ".join(rel(a) for a in argv)
+
+
 def run_once(bin_dir, n, mode, seconds, discovery, seed, work, startup_timeout=900, spread=0.0, transport="udp"):
     scenario = os.path.join(work, f"scale_{n}_{mode}.argos")
     with open(scenario, "w") as f:
@@ -469,7 +477,8 @@ def main():
         writer.writeheader()
         writer.writerows(rows)
     with open(os.path.join(args.out, "scale.json"), "w") as f:
-        json.dump({"machine": machine, "command": " ".join(sys.argv), "rows": rows, "failed": failed}, f, indent=2)
+        json.dump({"machine": machine, "command": repository_relative(sys.argv), "rows": rows, "failed": failed}, f,
+                  indent=2)
     plot(rows, os.path.join(args.out, "scale_rtf.png"))
 
 

@@ -111,7 +111,7 @@ Participant::Participant(const ParticipantOptions& options)
   factory->get_default_participant_qos(qos);  // honours an XML profile given by FASTRTPS_DEFAULT_PROFILES_FILE
   qos.name(options.name);
   // Past ~100 participants on one host the default 100 port tries run out and a participant silently gets no
-  // unicast port (docs/wire.md, pitfall 1).
+  // unicast port (docs/fast-dds-facts.md, "Discovery").
   qos.wire_protocol().builtin.mutation_tries = 1000;
   // A starved 2-core host may not serve a participant's announcements within the default 20 s lease; robot
   // death is detected per writer through the 1 s command liveliness lease, not through this one.

@@ -246,10 +246,10 @@ class Responder {
             Wakeup& wakeup)
       : options_(options), controller_(controller), commands_(commands), owner_(owner), wakeup_(wakeup) {}
 
-  // On the reader's listener thread.
-  void answer(const SensorsMsg& sample) {
+  // On the reader's listener thread; `now` is when the reading was taken.
+  void answer(const SensorsMsg& sample, Clock::time_point now) {
     std::lock_guard<std::mutex> lock(mutex_);
-    last_reading_ = Clock::now();
+    last_reading_ = now;
     if (world_lost_) {
       world_lost_ = false;
       spdlog::info("{}: readings again at tick {}", options_.robot_id, sample.tick());
@@ -364,13 +364,14 @@ int control_loop(const AgentOptions& options, Controller& controller, const std:
   typename wire::Reader<SensorsMsg, SensorsType>::WriterAware hooks;
   hooks.on_sample = [&](const SensorsMsg& sample, const eprosima::fastdds::dds::SampleInfo& info) {
     const WriterGuid writer = writer_of(info);
-    const ReadingsFilter::Verdict verdict = filter.judge(writer, Clock::now());
+    const auto now = Clock::now();
+    const ReadingsFilter::Verdict verdict = filter.judge(writer, now);
     if (verdict.drop == ReadingDrop::None) {
       if (verdict.attached) {
         spdlog::info("{}: taking readings from writer {} (tick {})", options.robot_id, to_string(writer),
                      sample.tick());
       }
-      responder.answer(sample);
+      responder.answer(sample, now);
     } else if (verdict.first_from_writer) {
       spdlog::warn("{}: ignoring readings from writer {}: {} (its tick {})", options.robot_id, to_string(writer),
                    why(verdict.drop), sample.tick());

@@ -915,8 +915,8 @@ class Server {
 
   // Repair (docs/wire.md): readings and commands are best effort, and each carries its tick, so the world knows
   // exactly who has not answered the tick it waits for. Whatever was lost (a reading, a command, or a sample a
-  // data-sharing reader that matched after the write never saw: shared/notes/fast-dds-at-scale.md, pitfalls 8
-  // and 9), the readings are written again to every agent that owes an answer; an agent that already answered
+  // data-sharing reader that matched after the write never saw: docs/fast-dds-facts.md, "Volatile
+  // samples and late matches"), the readings are written again to every agent that owes an answer; an agent that already answered
   // writes the same answer again (robot_agent/node/agent_node.cpp), and that write is seen. The first repair
   // waits twice the previous tick's wall time (at least kMinRepairDelay), so that agents that are merely slow on a
   // loaded host are not written to twice; later ones back off, doubling up to kStartupResendPeriod. Tick 0 has no
